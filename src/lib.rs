@@ -1,0 +1,6 @@
+//! Motif: train a small multi-scale GAN on one motion clip and generate it at any length.
+//!
+//! The modules follow the pipeline: `bvh` (files) → `motion` (skeleton, FK, features) → engines.
+
+pub mod bvh;
+pub mod motion;
