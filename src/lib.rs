@@ -4,3 +4,6 @@
 
 pub mod bvh;
 pub mod motion;
+
+#[cfg(target_arch = "wasm32")]
+pub mod app;

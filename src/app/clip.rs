@@ -1,0 +1,86 @@
+//! The loaded clip: where it came from, the parsed file, and its summary.
+
+use crate::bvh::{self, Bvh};
+use crate::motion::Motion;
+
+/// Where the current clip came from; a share link can only name demo and URL sources.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    Demo,
+    File(String),
+    Url(String),
+}
+
+impl Source {
+    /// What the header shows.
+    pub fn describe(&self) -> String {
+        match self {
+            Source::Demo => "demo clip (synthetic, www/demo.bvh)".into(),
+            Source::File(name) => format!("file {name}"),
+            Source::Url(url) => format!("from {url}"),
+        }
+    }
+
+    /// A file name stem for downloads.
+    pub fn stem(&self) -> String {
+        let name = match self {
+            Source::Demo => "demo",
+            Source::File(name) => name.as_str(),
+            Source::Url(url) => url.rsplit('/').next().unwrap_or(url).split(['?', '#']).next().unwrap_or(url),
+        };
+        let stem = name.strip_suffix(".bvh").or_else(|| name.strip_suffix(".BVH")).unwrap_or(name);
+        let clean: String =
+            stem.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
+        if clean.is_empty() { "clip".into() } else { clean }
+    }
+
+    /// The value of the share link's `clip` parameter, when there is one.
+    pub fn share_value(&self) -> Option<String> {
+        match self {
+            Source::Demo => Some("demo".into()),
+            Source::Url(url) => Some(url.clone()),
+            Source::File(_) => None,
+        }
+    }
+}
+
+pub struct Clip {
+    pub source: Source,
+    pub bvh: Bvh,
+    pub motion: Motion,
+}
+
+impl Clip {
+    /// Parses `text`; the error names the source and the reader's line (and column).
+    pub fn parse(source: Source, text: &str) -> Result<Clip, String> {
+        match bvh::read(text) {
+            Ok(bvh) => Ok(Clip { source, motion: Motion::from_bvh(&bvh), bvh }),
+            Err(error) => {
+                let column = error.column.map(|c| format!(", column {c}")).unwrap_or_default();
+                Err(format!("{}: line {}{column}: {}", source.describe(), error.line, error.message))
+            }
+        }
+    }
+
+    pub fn fps(&self) -> f64 {
+        if self.bvh.frame_time > 0.0 { 1.0 / self.bvh.frame_time } else { 0.0 }
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.bvh.frames() as f64 * self.bvh.frame_time
+    }
+
+    /// The `motif inspect` facts, as label/value rows.
+    pub fn summary(&self) -> Vec<(&'static str, String)> {
+        let b = &self.bvh;
+        let positions = b.joints.iter().filter(|j| j.channels.iter().any(|c| !c.is_rotation())).count();
+        vec![
+            ("joints", b.joints.len().to_string()),
+            ("channels", format!("{} per frame ({positions} joints with positions)", b.channels_per_frame)),
+            ("frames", b.frames().to_string()),
+            ("frame rate", format!("{:.2} fps", self.fps())),
+            ("duration", format!("{:.2} s", self.duration())),
+            ("root", b.joints.first().map(|j| j.name.clone()).unwrap_or_default()),
+        ]
+    }
+}

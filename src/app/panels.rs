@@ -1,0 +1,251 @@
+//! The side panels: clip summary, resizing and training, the result, and the help texts.
+//! yew escapes every string it renders, so file names and messages from files are safe as text.
+
+use super::length::{MAX_RATIO, MIN_RATIO, Target, Unit};
+use super::{App, Msg, Training, engine};
+use web_sys::HtmlInputElement;
+use yew::prelude::*;
+
+pub fn status(app: &App) -> Html {
+    html! {
+        <>
+            if let Some(loading) = &app.loading { <p class="muted" id="loading">{loading}</p> }
+            if let Some(error) = &app.error { <p class="error" id="error" role="alert">{error}</p> }
+        </>
+    }
+}
+
+pub fn clip(app: &App) -> Html {
+    let Some(clip) = &app.clip else { return html! {} };
+    html! {
+        <section id="clip" aria-label="Clip summary">
+            <h2>{"Clip"}</h2>
+            <dl class="summary">
+                { for clip.summary().into_iter().map(|(label, value)| html! { <><dt>{label}</dt><dd>{value}</dd></> }) }
+            </dl>
+            if !clip.bvh.warnings.is_empty() {
+                <ul class="warnings">
+                    { for clip.bvh.warnings.iter().map(|w| html! { <li>{format!("line {}: {}", w.line, w.message)}</li> }) }
+                </ul>
+            }
+        </section>
+    }
+}
+
+pub fn resize(app: &App, ctx: &Context<App>) -> Html {
+    let Some(clip) = &app.clip else { return html! {} };
+    let link = ctx.link();
+    let (frames, fps) = (clip.bvh.frames(), clip.fps());
+    let target = app.target.frames(frames, fps);
+    let ratio = target as f64 / frames.max(1) as f64;
+    let onunit = link
+        .callback(|e: Event| Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value())));
+    let onvalue =
+        link.callback(|e: Event| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
+    let onslider = {
+        let unit = app.target.unit;
+        link.callback(move |e: InputEvent| {
+            let ratio = e.target_unchecked_into::<HtmlInputElement>().value_as_number();
+            let wanted = Target { unit: Unit::Ratio, value: ratio }.convert(unit, frames, fps);
+            Msg::Length(wanted.value)
+        })
+    };
+    let onpreset =
+        link.callback(|e: Event| Msg::Preset(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()));
+    let running = matches!(app.training, Training::Running { .. });
+    let unit_option = |value: &'static str, label: &'static str, unit: Unit| {
+        html! { <option {value} selected={app.target.unit == unit}>{label}</option> }
+    };
+    html! {
+        <section id="resize" aria-label="Resize">
+            <h2>{"Resize"}</h2>
+            <div class="row">
+                <label for="length-value">{"Length"}</label>
+                <input type="number" id="length-value" min="0" step="any" value={app.target.value.to_string()} onchange={onvalue}/>
+                <select id="length-unit" aria-label="Length unit" onchange={onunit}>
+                    { unit_option("frames", "frames", Unit::Frames) }
+                    { unit_option("seconds", "seconds", Unit::Seconds) }
+                    { unit_option("ratio", "× input", Unit::Ratio) }
+                </select>
+            </div>
+            <div class="row">
+                <input type="range" id="length-ratio" aria-label="Length as a ratio of the input" min={MIN_RATIO.to_string()}
+                    max={MAX_RATIO.to_string()} step="0.05" value={ratio.to_string()} oninput={onslider}/>
+            </div>
+            <p class="muted" id="length-result">
+                { format!("→ {target} frames, {:.2} s ({ratio:.2}× the input's {:.2} s)", target as f64 / fps, clip.duration()) }
+            </p>
+            <div class="row">
+                <label for="preset">{"Preset"}</label>
+                <select id="preset" onchange={onpreset} disabled={running}>
+                    { for engine::PRESETS.iter().map(|(id, label)| html! {
+                        <option value={*id} selected={app.preset == *id}>{*label}</option>
+                    }) }
+                </select>
+            </div>
+            <p class="muted" id="device">
+                { app.compute.as_ref().map(|c| c.label.clone()).unwrap_or_else(|| "Looking for WebGPU …".into()) }
+            </p>
+            <div class="row">
+                <button class="primary" id="train" onclick={link.callback(|_| Msg::Train)}
+                    disabled={running || app.compute.is_none()}>{"Train"}</button>
+                if running { <button id="cancel" onclick={link.callback(|_| Msg::Cancel)}>{"Cancel"}</button> }
+                <label class="muted">{"Load model: "}
+                    <input type="file" id="load-model" accept=".motif-model" onchange={link.batch_callback(|e: Event| {
+                        let input: HtmlInputElement = e.target_unchecked_into();
+                        let file = input.files().and_then(|f| f.get(0));
+                        input.set_value("");
+                        file.map(Msg::LoadModel)
+                    })}/>
+                </label>
+            </div>
+            { training(app) }
+        </section>
+    }
+}
+
+fn training(app: &App) -> Html {
+    let plot = html! { <canvas class="plot" ref={app.plot.clone()} aria-label="Loss per level: reconstruction (blue) and critic (orange), log scale"></canvas> };
+    match &app.training {
+        Training::Idle => html! { <p class="muted" id="train-state" data-state="idle">{"Not trained yet."}</p> },
+        Training::Running { status, .. } => {
+            let text = match status {
+                Some(s) => format!(
+                    "level {} of {}, iteration {} / {}{}",
+                    (s.level + 1).min(s.levels),
+                    s.levels,
+                    s.iteration,
+                    s.iterations,
+                    s.eta_s.map(|eta| format!(", about {} left", duration(eta))).unwrap_or_default()
+                ),
+                None => "starting (building the pyramid, compiling GPU kernels) …".into(),
+            };
+            let fraction = status.as_ref().map(|s| s.fraction).unwrap_or(0.0);
+            html! {
+                <div id="train-state" data-state="running">
+                    <progress id="progress" max="1" value={fraction.to_string()}></progress>
+                    <p id="progress-text">{text}</p>
+                    { plot }
+                </div>
+            }
+        }
+        Training::Trained { model, note } => html! {
+            <div id="train-state" data-state="trained">
+                <p class="ok">{format!("{note}: {} levels.", model.levels())}</p>
+                { plot }
+            </div>
+        },
+        Training::Failed(error) => {
+            html! { <p class="error" id="train-state" data-state="failed" role="alert">{error}</p> }
+        }
+    }
+}
+
+pub fn result(app: &App, ctx: &Context<App>) -> Html {
+    let Training::Trained { model, .. } = &app.training else { return html! {} };
+    let link = ctx.link();
+    let onseed = link.callback(|e: Event| {
+        Msg::Seed(e.target_unchecked_into::<HtmlInputElement>().value_as_number().max(0.0) as u64)
+    });
+    let onstructure = link
+        .callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
+    let levels = model.levels();
+    let share_disabled = app.clip.as_ref().is_none_or(|c| c.source.share_value().is_none()) || app.result.is_none();
+    html! {
+        <section id="result-panel" aria-label="Result">
+            <h2>{"Result"}</h2>
+            <div class="row">
+                <button class="primary" id="generate" onclick={link.callback(|_| Msg::Generate)} disabled={app.generating}
+                    title="Generate at the target length (g)">{"Generate"}</button>
+                <button id="variation" onclick={link.callback(|_| Msg::NewVariation)} disabled={app.generating}
+                    title="Generate with a new seed (n)">{"New variation"}</button>
+                <label for="seed">{"Seed"}</label>
+                <input type="number" id="seed" min="0" step="1" value={app.seed.to_string()} onchange={onseed}/>
+            </div>
+            <div class="row">
+                <label for="structure" title="0: free recombination; higher levels keep more of the original's order">{"Structure"}</label>
+                <input type="range" id="structure" min="0" max={levels.saturating_sub(1).to_string()} step="1"
+                    value={app.structure.to_string()} onchange={onstructure}/>
+                <span class="muted">{ structure_text(app.structure) }</span>
+            </div>
+            if let Some(result) = &app.result {
+                <p class="muted" id="result-info">
+                    { format!("{} frames, {:.2} s, seed {}, made in {:.0} ms.", result.motion.frames(), result.motion.frames() as f64 * result.motion.frame_time, result.seed, result.millis) }
+                </p>
+            }
+            <div class="row">
+                <button id="download" onclick={link.callback(|_| Msg::Download)} disabled={app.result.is_none()}
+                    title="Download the result as BVH (d)">{"Download BVH"}</button>
+                <button id="save-model" onclick={link.callback(|_| Msg::SaveModel)}>{"Save model"}</button>
+                <button id="share" onclick={link.callback(|_| Msg::Share)} disabled={share_disabled}
+                    title={if share_disabled { "Share links need the demo or a ?clip= URL: a dropped file stays on this computer" } else { "A link that reproduces this result" }}>
+                    {"Share link"}
+                </button>
+            </div>
+            if let Some(url) = &app.share_link {
+                <input type="text" id="share-link" readonly=true value={url.clone()} aria-label="Share link"/>
+            }
+        </section>
+    }
+}
+
+fn structure_text(level: usize) -> String {
+    if level == 0 {
+        "free: new order of moves".into()
+    } else {
+        format!("keep the original's order above level {level}")
+    }
+}
+
+/// Seconds as "12 s" or "3 min 5 s".
+fn duration(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    if s < 60 { format!("{s} s") } else { format!("{} min {} s", s / 60, s % 60) }
+}
+
+pub fn how_it_works() -> Html {
+    html! {
+        <section id="how">
+            <details>
+                <summary>{"How it works"}</summary>
+                <p>{"Motif learns from this one clip only. It turns each frame into numbers (the rotation of every moving joint, \
+                     how far the hips move, which feet touch the ground) and builds a pyramid: the clip slowed down to a few \
+                     coarse frames at the bottom, more detail at each level up, the real clip at the top."}</p>
+                <p>{"Each level has a small generator and a critic: four 1D convolutions over time, so each output frame \
+                     sees 17 frames of its level (a fraction of a second at the top, seconds at the coarse levels). The \
+                     critic scores every such window for whether it looks like the original; the generator learns to add \
+                     the detail that fools it, on top of the level below. Training goes level by level, coarse to fine."}</p>
+                <p>{"To generate, Motif draws random noise at the coarsest level, at the length you asked for, and runs it up the \
+                     pyramid. Because every level only ever judged short windows, the result can be any length: the moves are \
+                     recombined in a new order at the original speed. The structure slider starts from the original at a \
+                     higher level instead, keeping its order and re-inventing only details. Planted feet are then pinned in \
+                     place so they do not skate."}</p>
+            </details>
+        </section>
+    }
+}
+
+pub fn shortcuts() -> Html {
+    let keys = [
+        ("Space", "play / pause"),
+        ("← →", "previous / next frame"),
+        ("o", "overlay / side by side"),
+        ("f, double-click", "frame the skeleton"),
+        ("g", "generate"),
+        ("n", "new variation"),
+        ("d", "download BVH"),
+        ("drag", "orbit"),
+        ("right-drag, shift-drag", "pan"),
+        ("wheel", "zoom"),
+    ];
+    html! {
+        <section id="shortcuts">
+            <details>
+                <summary>{"Keyboard shortcuts"}</summary>
+                <dl class="summary">
+                    { for keys.iter().map(|(k, what)| html! { <><dt><kbd>{*k}</kbd></dt><dd>{*what}</dd></> }) }
+                </dl>
+            </details>
+        </section>
+    }
+}

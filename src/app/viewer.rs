@@ -1,0 +1,519 @@
+//! The 3D skeleton viewer: a perspective orbit camera drawn with Canvas 2D, and the player clock.
+//!
+//! Canvas 2D is plenty for stick figures (a few hundred segments a frame) and needs no shaders.
+//! Every track is sampled at the same time in seconds, so clips of different rates stay in sync.
+
+use super::dom;
+use crate::motion::Motion;
+use crate::motion::contacts;
+use crate::motion::features::FeatureOptions;
+use glam::{Mat4, Vec3, Vec4};
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::JsCast;
+use wasm_bindgen::closure::Closure;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+
+/// One clip ready to draw: world positions for every frame, and which feet are planted.
+pub struct Track {
+    pub label: String,
+    pub parents: Vec<Option<usize>>,
+    /// Row-major `frames × joints`.
+    pub positions: Vec<Vec3>,
+    pub frame_time: f64,
+    /// Joint indices of the feet.
+    pub feet: Vec<usize>,
+    /// Row-major `frames × feet`: whether that foot is planted.
+    pub planted: Vec<bool>,
+}
+
+impl Track {
+    /// World positions of every joint, plus end sites as extra leaf points so hands, feet and the
+    /// head have their last bone.
+    pub fn from_motion(label: &str, motion: &Motion) -> Track {
+        let joints = &motion.skeleton.joints;
+        let (rotations, positions) = motion.world_transforms();
+        let ends: Vec<usize> = (0..joints.len()).filter(|&j| joints[j].end_site.is_some()).collect();
+        let mut parents: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
+        parents.extend(ends.iter().map(|&j| Some(j)));
+        let mut points = Vec::with_capacity(motion.frames() * parents.len());
+        for frame in 0..motion.frames() {
+            let at = frame * joints.len();
+            points.extend_from_slice(&positions[at..at + joints.len()]);
+            points.extend(
+                ends.iter().map(|&j| positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default()),
+            );
+        }
+        let feet = contacts::find_feet(&motion.skeleton);
+        let planted = contacts::contact_labels(motion, &feet, FeatureOptions::default().contact_speed);
+        Track { label: label.to_string(), parents, positions: points, frame_time: motion.frame_time, feet, planted }
+    }
+
+    pub fn joints(&self) -> usize {
+        self.parents.len()
+    }
+
+    pub fn frames(&self) -> usize {
+        if self.parents.is_empty() { 0 } else { self.positions.len() / self.parents.len() }
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.frames() as f64 * self.frame_time
+    }
+
+    /// The frame shown at `time` seconds (the last one once the clip has ended).
+    pub fn frame_at(&self, time: f64) -> usize {
+        let frame = (time / self.frame_time).floor().max(0.0) as usize;
+        frame.min(self.frames().saturating_sub(1))
+    }
+
+    fn pose(&self, frame: usize) -> &[Vec3] {
+        let n = self.joints();
+        &self.positions[frame * n..(frame + 1) * n]
+    }
+
+    fn bounds(&self) -> (Vec3, Vec3) {
+        self.positions
+            .iter()
+            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+    }
+}
+
+/// How tracks share the canvas.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    /// One viewport per track, in a row (or grid when there are many).
+    SideBySide,
+    /// Every track in one viewport.
+    Overlay,
+}
+
+/// Playback clock shared by all tracks.
+pub struct Player {
+    pub time: f64,
+    pub playing: bool,
+    pub speed: f64,
+    pub looping: bool,
+}
+
+struct Camera {
+    target: Vec3,
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+}
+
+const FOV_Y: f32 = 0.8;
+
+impl Camera {
+    fn eye(&self) -> Vec3 {
+        let dir = Vec3::new(self.pitch.cos() * self.yaw.sin(), self.pitch.sin(), self.pitch.cos() * self.yaw.cos());
+        self.target + dir * self.distance
+    }
+
+    fn matrix(&self, aspect: f32) -> Mat4 {
+        let near = self.distance * 0.01;
+        let projection = Mat4::perspective_rh_gl(FOV_Y, aspect.max(0.1), near, self.distance * 100.0);
+        projection * Mat4::look_at_rh(self.eye(), self.target, Vec3::Y)
+    }
+
+    /// Fits a bounding box, looking from the front and a little above.
+    fn frame(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
+        let radius = ((hi - lo).length() * 0.5).max(1e-3);
+        self.target = (lo + hi) * 0.5;
+        self.yaw = 0.5;
+        self.pitch = 0.25;
+        let half_fov = (FOV_Y * 0.5).min(FOV_Y * 0.5 * aspect.max(0.1));
+        self.distance = radius / half_fov.sin() * 1.05;
+    }
+}
+
+enum Drag {
+    Orbit { x: f64, y: f64 },
+    Pan { x: f64, y: f64 },
+}
+
+struct Theme {
+    background: &'static str,
+    grid: &'static str,
+    shadow: &'static str,
+    planted: &'static str,
+    tracks: [&'static str; 6],
+}
+
+const LIGHT: Theme = Theme {
+    background: "#eef0f4",
+    grid: "rgba(60,70,90,0.22)",
+    shadow: "rgba(0,0,0,0.18)",
+    planted: "#e0561b",
+    tracks: ["#2f6fde", "#8e3bd1", "#1e8a4c", "#c2410c", "#0e7490", "#a21caf"],
+};
+
+const DARK: Theme = Theme {
+    background: "#161a21",
+    grid: "rgba(190,200,220,0.18)",
+    shadow: "rgba(0,0,0,0.45)",
+    planted: "#ff9a4d",
+    tracks: ["#6b9cff", "#c084fc", "#5fd38d", "#fb923c", "#38bdf8", "#f472b6"],
+};
+
+pub struct Viewer {
+    canvas: HtmlCanvasElement,
+    context: CanvasRenderingContext2d,
+    tracks: Vec<Track>,
+    pub layout: Layout,
+    pub player: Player,
+    camera: Camera,
+    /// Ground height and grid cell, from the first track.
+    ground: f32,
+    cell: f32,
+    drag: Option<Drag>,
+    last_tick: Option<f64>,
+    /// Frame index and play state last written to the readout, to touch the DOM only on change.
+    shown: Option<(usize, bool)>,
+    /// Called after every drawn frame, for the transport readout.
+    pub on_frame: Option<Box<dyn Fn(&Player, &Track)>>,
+}
+
+impl Viewer {
+    pub fn new(canvas: HtmlCanvasElement) -> Result<Viewer, String> {
+        let context = canvas
+            .get_context("2d")
+            .map_err(|e| dom::js_error(&e))?
+            .ok_or("this browser has no 2D canvas")?
+            .unchecked_into::<CanvasRenderingContext2d>();
+        Ok(Viewer {
+            canvas,
+            context,
+            tracks: Vec::new(),
+            layout: Layout::SideBySide,
+            player: Player { time: 0.0, playing: true, speed: 1.0, looping: true },
+            camera: Camera { target: Vec3::ZERO, yaw: 0.5, pitch: 0.25, distance: 5.0 },
+            ground: 0.0,
+            cell: 1.0,
+            drag: None,
+            last_tick: None,
+            shown: None,
+            on_frame: None,
+        })
+    }
+
+    /// Replaces what is shown; `reframe` moves the camera to fit (a new clip, not a new result).
+    pub fn set_tracks(&mut self, tracks: Vec<Track>, reframe: bool) {
+        self.tracks = tracks.into_iter().filter(|t| t.frames() > 0).collect();
+        self.shown = None;
+        if let Some(first) = self.tracks.first() {
+            let (lo, hi) = first.bounds();
+            self.ground = lo.y;
+            self.cell = nice_cell((hi.y - lo.y).max(1e-3));
+            if reframe {
+                self.player.time = 0.0;
+                self.reframe();
+            }
+        }
+        self.player.time = self.player.time.min(self.duration());
+    }
+
+    pub fn tracks(&self) -> &[Track] {
+        &self.tracks
+    }
+
+    pub fn reframe(&mut self) {
+        let Some((lo, hi)) = self.tracks.iter().map(Track::bounds).reduce(|(a, b), (c, d)| (a.min(c), b.max(d))) else {
+            return;
+        };
+        let aspect = self.viewport_aspect();
+        self.camera.frame(lo, hi, aspect);
+    }
+
+    /// The longest track's length in seconds.
+    pub fn duration(&self) -> f64 {
+        self.tracks.iter().map(Track::duration).fold(0.0, f64::max)
+    }
+
+    /// Seconds per frame of the first track (the step for ←/→).
+    pub fn frame_time(&self) -> f64 {
+        self.tracks.first().map(|t| t.frame_time).unwrap_or(1.0 / 30.0)
+    }
+
+    pub fn toggle_play(&mut self) {
+        if !self.player.playing && self.player.time >= self.duration() - 1e-9 {
+            self.player.time = 0.0;
+        }
+        self.player.playing = !self.player.playing;
+    }
+
+    /// Moves by whole frames of the first track and pauses.
+    pub fn step(&mut self, frames: i64) {
+        let Some(first) = self.tracks.first() else { return };
+        let current = first.frame_at(self.player.time + 1e-9) as i64;
+        let target = (current + frames).clamp(0, first.frames() as i64 - 1);
+        self.player.playing = false;
+        self.player.time = (target as f64 + 0.5) * first.frame_time;
+    }
+
+    pub fn seek(&mut self, time: f64) {
+        self.player.time = time.clamp(0.0, self.duration());
+    }
+
+    pub fn pointer_down(&mut self, x: f64, y: f64, pan: bool) {
+        self.drag = Some(if pan { Drag::Pan { x, y } } else { Drag::Orbit { x, y } });
+    }
+
+    pub fn pointer_move(&mut self, x: f64, y: f64) {
+        let camera = &mut self.camera;
+        match &mut self.drag {
+            Some(Drag::Orbit { x: x0, y: y0 }) => {
+                camera.yaw -= ((x - *x0) * 0.008) as f32;
+                camera.pitch = (camera.pitch + ((y - *y0) * 0.008) as f32).clamp(-1.45, 1.45);
+                (*x0, *y0) = (x, y);
+            }
+            Some(Drag::Pan { x: x0, y: y0 }) => {
+                let forward = (camera.target - camera.eye()).normalize();
+                let right = forward.cross(Vec3::Y).normalize_or_zero();
+                let up = right.cross(forward);
+                let scale = camera.distance * 0.0015;
+                camera.target += (-right * (x - *x0) as f32 + up * (y - *y0) as f32) * scale;
+                (*x0, *y0) = (x, y);
+            }
+            None => {}
+        }
+    }
+
+    pub fn pointer_up(&mut self) {
+        self.drag = None;
+    }
+
+    pub fn zoom(&mut self, delta: f64) {
+        self.camera.distance *= (delta * 0.0012).exp() as f32;
+    }
+
+    /// Advances the clock by wall time and draws one frame.
+    fn tick(&mut self, timestamp: f64) {
+        let elapsed = self.last_tick.map(|t| (timestamp - t) / 1000.0).unwrap_or(0.0).min(0.25);
+        self.last_tick = Some(timestamp);
+        let duration = self.duration();
+        if self.player.playing && duration > 0.0 {
+            self.player.time += elapsed * self.player.speed;
+            if self.player.time >= duration {
+                if self.player.looping {
+                    self.player.time %= duration;
+                } else {
+                    self.player.time = duration;
+                    self.player.playing = false;
+                }
+            }
+        }
+        self.draw();
+        if let (Some(first), Some(on_frame)) = (self.tracks.first(), &self.on_frame) {
+            let shown = (first.frame_at(self.player.time), self.player.playing);
+            if self.shown != Some(shown) {
+                self.shown = Some(shown);
+                on_frame(&self.player, first);
+            }
+        }
+    }
+
+    /// Viewport rectangles in canvas pixels, and the tracks each one shows.
+    fn viewports(&self, width: f64, height: f64) -> Vec<((f64, f64, f64, f64), Vec<usize>)> {
+        let n = self.tracks.len();
+        if self.layout == Layout::Overlay || n <= 1 {
+            return vec![((0.0, 0.0, width, height), (0..n).collect())];
+        }
+        let columns = if n <= 3 { n } else { n.div_ceil(2) };
+        let rows = n.div_ceil(columns);
+        let (w, h) = (width / columns as f64, height / rows as f64);
+        (0..n).map(|i| (((i % columns) as f64 * w, (i / columns) as f64 * h, w, h), vec![i])).collect()
+    }
+
+    fn viewport_aspect(&self) -> f32 {
+        let (width, height) = (self.canvas.client_width().max(1) as f64, self.canvas.client_height().max(1) as f64);
+        let viewports = self.viewports(width, height);
+        viewports.first().map(|((_, _, w, h), _)| (w / h) as f32).unwrap_or(1.0)
+    }
+
+    fn draw(&mut self) {
+        let ratio = dom::window().device_pixel_ratio();
+        let (css_w, css_h) = (self.canvas.client_width().max(1), self.canvas.client_height().max(1));
+        let (width, height) = ((css_w as f64 * ratio) as u32, (css_h as f64 * ratio) as u32);
+        if self.canvas.width() != width || self.canvas.height() != height {
+            self.canvas.set_width(width);
+            self.canvas.set_height(height);
+        }
+        let theme = if dom::prefers_dark() { &DARK } else { &LIGHT };
+        let c = &self.context;
+        c.set_fill_style_str(theme.background);
+        c.fill_rect(0.0, 0.0, width as f64, height as f64);
+        if self.tracks.is_empty() {
+            return;
+        }
+        let multi = self.tracks.len() > 1;
+        for (rect, shown) in self.viewports(width as f64, height as f64) {
+            let (x0, y0, w, h) = rect;
+            c.save();
+            c.begin_path();
+            c.rect(x0, y0, w, h);
+            c.clip();
+            let view = View { matrix: self.camera.matrix((w / h) as f32), x0, y0, w, h };
+            self.draw_grid(&view, theme, ratio);
+            for &index in &shown {
+                self.draw_track(index, &view, theme, ratio);
+            }
+            if multi {
+                c.set_font(&format!("{}px system-ui, sans-serif", (13.0 * ratio).round()));
+                let mut y = y0 + 18.0 * ratio;
+                for &index in &shown {
+                    c.set_fill_style_str(theme.tracks[index % theme.tracks.len()]);
+                    let _ = c.fill_text(&self.tracks[index].label, x0 + 10.0 * ratio, y);
+                    y += 16.0 * ratio;
+                }
+            }
+            c.restore();
+            if multi && self.layout == Layout::SideBySide {
+                c.set_stroke_style_str(theme.grid);
+                c.stroke_rect(x0, y0, w, h);
+            }
+        }
+    }
+
+    fn draw_grid(&self, view: &View, theme: &Theme, ratio: f64) {
+        let c = &self.context;
+        let cells = 12;
+        let (cx, cz) = ((self.camera.target.x / self.cell).round(), (self.camera.target.z / self.cell).round());
+        let half = cells as f32 * self.cell;
+        c.set_stroke_style_str(theme.grid);
+        c.set_line_width(ratio);
+        c.begin_path();
+        for i in -cells..=cells {
+            let offset = i as f32 * self.cell;
+            let (x, z) = (cx * self.cell + offset, cz * self.cell + offset);
+            view.segment(
+                c,
+                Vec3::new(x, self.ground, cz * self.cell - half),
+                Vec3::new(x, self.ground, cz * self.cell + half),
+            );
+            view.segment(
+                c,
+                Vec3::new(cx * self.cell - half, self.ground, z),
+                Vec3::new(cx * self.cell + half, self.ground, z),
+            );
+        }
+        c.stroke();
+    }
+
+    fn draw_track(&self, index: usize, view: &View, theme: &Theme, ratio: f64) {
+        let track = &self.tracks[index];
+        let frame = track.frame_at(self.player.time);
+        let pose = track.pose(frame);
+        let c = &self.context;
+
+        // The root's shadow: a disc on the ground under it.
+        let root = pose[0];
+        let radius = self.cell * 0.8;
+        c.set_fill_style_str(theme.shadow);
+        c.begin_path();
+        for k in 0..24 {
+            let angle = k as f32 / 24.0 * std::f32::consts::TAU;
+            let p = Vec3::new(root.x + radius * angle.cos(), self.ground, root.z + radius * angle.sin());
+            if let Some((x, y)) = view.project(p) {
+                if k == 0 { c.move_to(x, y) } else { c.line_to(x, y) }
+            }
+        }
+        c.close_path();
+        c.fill();
+
+        let color = theme.tracks[index % theme.tracks.len()];
+        c.set_stroke_style_str(color);
+        c.set_line_width(3.0 * ratio);
+        c.set_line_cap("round");
+        c.begin_path();
+        for (joint, parent) in track.parents.iter().enumerate() {
+            if let Some(parent) = parent {
+                view.segment(c, pose[*parent], pose[joint]);
+            }
+        }
+        c.stroke();
+
+        c.set_fill_style_str(color);
+        c.begin_path();
+        for p in pose {
+            if let Some((x, y)) = view.project(*p) {
+                c.move_to(x + 3.5 * ratio, y);
+                let _ = c.arc(x, y, 3.5 * ratio, 0.0, std::f64::consts::TAU);
+            }
+        }
+        c.fill();
+
+        // Planted feet: a larger ring in the contact colour.
+        let planted = &track.planted[frame * track.feet.len()..(frame + 1) * track.feet.len()];
+        c.set_stroke_style_str(theme.planted);
+        c.set_fill_style_str(theme.planted);
+        c.set_line_width(2.0 * ratio);
+        c.begin_path();
+        for (&foot, _) in track.feet.iter().zip(planted).filter(|(_, on)| **on) {
+            if let Some((x, y)) = view.project(pose[foot]) {
+                c.move_to(x + 7.0 * ratio, y);
+                let _ = c.arc(x, y, 7.0 * ratio, 0.0, std::f64::consts::TAU);
+            }
+        }
+        c.stroke();
+    }
+}
+
+/// A viewport and its camera transform.
+struct View {
+    matrix: Mat4,
+    x0: f64,
+    y0: f64,
+    w: f64,
+    h: f64,
+}
+
+impl View {
+    fn project(&self, p: Vec3) -> Option<(f64, f64)> {
+        let clip = self.matrix * Vec4::new(p.x, p.y, p.z, 1.0);
+        if clip.w <= 1e-6 {
+            return None;
+        }
+        let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+        Some((self.x0 + (x as f64 + 1.0) * 0.5 * self.w, self.y0 + (1.0 - y as f64) * 0.5 * self.h))
+    }
+
+    fn segment(&self, c: &CanvasRenderingContext2d, a: Vec3, b: Vec3) {
+        if let (Some(a), Some(b)) = (self.project(a), self.project(b)) {
+            c.move_to(a.0, a.1);
+            c.line_to(b.0, b.1);
+        }
+    }
+}
+
+/// A round grid cell (1, 2 or 5 × 10^k) of about half the skeleton's height.
+fn nice_cell(height: f32) -> f32 {
+    let rough = height * 0.5;
+    let power = 10f32.powf(rough.log10().floor());
+    let mantissa = rough / power;
+    power
+        * if mantissa < 2.0 {
+            1.0
+        } else if mantissa < 5.0 {
+            2.0
+        } else {
+            5.0
+        }
+}
+
+/// Starts the requestAnimationFrame loop that drives `viewer` for the page's lifetime.
+pub fn run(viewer: Rc<RefCell<Viewer>>) {
+    type Frame = Closure<dyn FnMut(f64)>;
+    let slot: Rc<RefCell<Option<Frame>>> = Rc::new(RefCell::new(None));
+    let again = slot.clone();
+    *slot.borrow_mut() = Some(Closure::new(move |timestamp: f64| {
+        viewer.borrow_mut().tick(timestamp);
+        if let Some(frame) = again.borrow().as_ref() {
+            let _ = dom::window().request_animation_frame(frame.as_ref().unchecked_ref());
+        }
+    }));
+    if let Some(frame) = slot.borrow().as_ref() {
+        let _ = dom::window().request_animation_frame(frame.as_ref().unchecked_ref());
+    };
+}

@@ -1,0 +1,109 @@
+// Shared set-up for the browser specs: Debian's Chromium driven by playwright-core, the test
+// servers, artifacts, and Motif's own reader for downloaded files.
+import { chromium } from 'playwright-core';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { startServers } from './server.mjs';
+
+export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+export const SHARED_BVH = resolve(ROOT, '../shared/bvh');
+export const ARTIFACTS = join(ROOT, 'test-artifacts');
+mkdirSync(ARTIFACTS, { recursive: true });
+
+/** The short real clip every training spec uses (75 frames, 24 joints, mixed Euler orders). */
+export const CLIP = 'pybvh_bvh_example_mixed_orders.bvh';
+export const haveShared = existsSync(join(SHARED_BVH, CLIP));
+
+/** Training specs allow this long for the tiny test preset on SwiftShader or wasm CPU. */
+export const TRAIN_TIMEOUT = 240_000;
+
+export async function servers() {
+  return startServers({ dist: join(ROOT, 'dist'), bvh: SHARED_BVH });
+}
+
+/** Chromium with (`webgpu: true`, SwiftShader's adapter) or without WebGPU (the CPU path). */
+export async function launch({ webgpu }) {
+  const args = [
+    '--headless=new', '--no-sandbox', '--disable-background-networking', '--disable-component-update',
+    '--disable-sync', '--no-first-run', `--user-data-dir=${mkdtempSync(join(tmpdir(), 'motif-chromium-'))}`,
+  ];
+  if (webgpu) args.push('--enable-unsafe-webgpu');
+  return chromium.launch({ executablePath: '/usr/bin/chromium', args, headless: true });
+}
+
+/** A page that records long tasks and console errors from the very start. */
+export async function openPage(browser, url) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
+  const page = await context.newPage();
+  page.errors = [];
+  page.on('pageerror', (e) => page.errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') page.errors.push(m.text()); });
+  await page.addInitScript(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+  await page.goto(url);
+  await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
+  return page;
+}
+
+export async function screenshot(page, name) {
+  await page.screenshot({ path: join(ARTIFACTS, `${name}.png`) });
+}
+
+/** Drops `text` as a file named `name` on the page through a real DataTransfer drop event. */
+export async function dropFile(page, name, text) {
+  const transfer = await page.evaluateHandle(([name, text]) => {
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([text], name, { type: 'text/plain' }));
+    return transfer;
+  }, [name, text]);
+  await page.dispatchEvent('.app', 'dragover', { dataTransfer: transfer });
+  await page.dispatchEvent('.app', 'drop', { dataTransfer: transfer });
+}
+
+export function readShared(name) {
+  return readFileSync(join(SHARED_BVH, name), 'utf8');
+}
+
+/** Frame count of a BVH file according to `motif inspect` (the native reader). */
+export function inspectFrames(path) {
+  const target = process.env.CARGO_TARGET_DIR ?? join(ROOT, 'target');
+  const out = execFileSync(join(target, 'release', 'motif'), ['inspect', path], { encoding: 'utf8' });
+  const match = out.match(/^frames:\s*(\d+)/m);
+  if (!match) throw new Error(`motif inspect printed no frame count:\n${out}`);
+  return Number(match[1]);
+}
+
+/** Sets the target length in frames, trains with the test preset, and waits until trained. */
+export async function train(page, frames) {
+  await page.selectOption('#length-unit', 'frames');
+  await page.fill('#length-value', String(frames));
+  await page.selectOption('#preset', 'test');
+  const start = await page.evaluate(() => performance.now());
+  await page.click('#train');
+  await page.waitForSelector('#progress', { timeout: 30_000 });
+  await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, {
+    timeout: TRAIN_TIMEOUT,
+  });
+  const end = await page.evaluate(() => performance.now());
+  return { start, end };
+}
+
+/** Clicks Download and saves the file under test-artifacts; returns its path. */
+export async function download(page, name) {
+  const [file] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+  const path = join(ARTIFACTS, name);
+  await file.saveAs(path);
+  return { path, suggested: file.suggestedFilename() };
+}
+
+/** Long tasks (≥ 50 ms, as Chromium reports them) that started inside [start, end]. */
+export async function longTasks(page, { start, end }) {
+  return page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e), [start, end]);
+}

@@ -1,0 +1,50 @@
+// The demo plays, a bad file is refused with its line while the previous clip stays, and a
+// ?clip= link to a host without CORS is explained.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { launch, openPage, screenshot, servers, dropFile } from './common.mjs';
+
+let srv, browser;
+before(async () => { srv = await servers(); browser = await launch({ webgpu: false }); });
+after(async () => { await browser?.close(); await srv?.close(); });
+
+test('the demo clip plays on first visit', async () => {
+  const page = await openPage(browser, srv.app + '/');
+  assert.match(await page.textContent('#source'), /demo/);
+  const canvas = page.locator('#viewer');
+  const a = await canvas.screenshot();
+  await page.waitForTimeout(500);
+  const b = await canvas.screenshot();
+  assert.ok(!a.equals(b), 'canvas pixels change while playing');
+  const readout = await page.textContent('#readout');
+  assert.match(readout, /frame \d+ \/ \d+/);
+  await page.keyboard.press(' ');
+  assert.match(await page.textContent('#play'), /Play/, 'space pauses');
+  const paused = await page.textContent('#readout');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction((before) => document.querySelector('#readout').textContent !== before, paused);
+  const ready = await page.evaluate(() => window.motifReady);
+  console.log(`time to interactive (demo on screen): ${ready.toFixed(0)} ms`);
+  await screenshot(page, 'demo');
+  assert.deepEqual(page.errors, []);
+});
+
+test('a malformed file shows the line-numbered message and the previous clip stays', async () => {
+  const page = await openPage(browser, srv.app + '/');
+  const summary = await page.textContent('#clip');
+  await dropFile(page, 'broken.bvh', 'HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 zero\n}\n');
+  await page.waitForSelector('#error');
+  const error = await page.textContent('#error');
+  assert.match(error, /broken\.bvh: line 4/);
+  assert.match(await page.textContent('#source'), /demo/, 'the demo is still the loaded clip');
+  assert.equal(await page.textContent('#clip'), summary);
+  await screenshot(page, 'malformed');
+});
+
+test('a ?clip= link to a host without CORS explains the failure', async () => {
+  const url = srv.foreign + '/bvh/x.bvh';
+  const page = await openPage(browser, `${srv.app}/?clip=${encodeURIComponent(url)}`);
+  assert.match(await page.textContent('#error'), /CORS/);
+  assert.match(await page.textContent('#error'), new RegExp(url.replace(/[.]/g, '[.]')));
+  await screenshot(page, 'cors-error');
+});
