@@ -1,3 +1,5 @@
+use std::fmt;
+
 /// Why a BVH file could not be read, and where.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParseError {
@@ -13,4 +15,18 @@ pub struct ParseError {
 pub struct Warning {
     pub line: usize,
     pub message: String,
+}
+
+impl fmt::Display for ParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
+}
+
+impl std::error::Error for ParseError {}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
 }

@@ -36,6 +36,19 @@ impl Channel {
         }
     }
 
+    /// The channel a CHANNELS entry names (exporters differ in case: `XROTATION`, `xrotation`).
+    pub fn from_name(name: &str) -> Option<Channel> {
+        const ALL: [Channel; 6] = [
+            Channel::Xposition,
+            Channel::Yposition,
+            Channel::Zposition,
+            Channel::Xrotation,
+            Channel::Yrotation,
+            Channel::Zrotation,
+        ];
+        ALL.into_iter().find(|c| c.name().eq_ignore_ascii_case(name))
+    }
+
     pub fn is_rotation(self) -> bool {
         matches!(self, Channel::Xrotation | Channel::Yrotation | Channel::Zrotation)
     }
@@ -80,11 +93,33 @@ pub struct Bvh {
 
 impl Bvh {
     pub fn frames(&self) -> usize {
-        if self.channels_per_frame == 0 { 0 } else { self.values.len() / self.channels_per_frame }
+        self.values.len().checked_div(self.channels_per_frame).unwrap_or(0)
     }
 
     pub fn frame(&self, index: usize) -> &[f32] {
         let n = self.channels_per_frame;
         &self.values[index * n..(index + 1) * n]
     }
+}
+
+/// The real third-party files in `../shared/bvh` (name, text), sorted by name; empty, with a
+/// plain message, where that folder is absent (they are never copied into the repository).
+#[cfg(test)]
+pub(crate) fn shared_files() -> Vec<(String, String)> {
+    let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh"));
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        println!("skipped: {} is absent, so the real BVH files were not tested", dir.display());
+        return Vec::new();
+    };
+    let mut files: Vec<(String, String)> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "bvh"))
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            (p.file_name().unwrap_or_default().to_string_lossy().into_owned(), text)
+        })
+        .collect();
+    files.sort();
+    files
 }
