@@ -12,10 +12,12 @@
 //!    values, its translation in its parent's frame (x, y, z, file units);
 //!    `layout.joints[j].translation` is where they start. Non-root position channels that hold
 //!    still are not features: the decoder writes them back from the template.
-//! 3. **Root**, at `layout.root`: `[vx, y, vz]`. `vx`, `vz` are the root's displacement to the
-//!    next frame in the **world frame**, `p[t+1] − p[t]` in file units per frame (the last frame
-//!    repeats the one before it; a 1-frame clip has 0); `y` is the root's absolute height. The
-//!    decoder integrates the velocities from the template's first root position.
+//! 3. **Root**, at `layout.root`: 3 values, one per world axis x, y, z. The up axis
+//!    (`layout.up`, see [`Motion::up_axis`]: 1 for BVH's usual Y-up, 2 for Z-up exports) holds
+//!    the root's absolute height; the two ground axes hold the root's displacement to the next
+//!    frame in the **world frame**, `p[t+1] − p[t]` in file units per frame (the last frame
+//!    repeats the one before it; a 1-frame clip has 0). For Y-up that is `[vx, y, vz]`. The
+//!    decoder integrates the displacements from the template's first root position.
 //! 4. **Contacts**, at `layout.contacts`: one per foot, `layout.feet[n]` at `contacts + n`: 1.0 when
 //!    the foot is on the ground (speed under [`FeatureOptions::contact_speed`]), else 0.0.
 //!
@@ -29,7 +31,7 @@
 //! `layout.chains[n]` (root → `feet[n]`), its rotation is the 6D at `joints[j].rotation` or else
 //! [`Features::static_rotation`]; its translation is at `joints[j].translation` or else
 //! [`Features::static_translation`]; the root's position is [`Features::root_start`] plus the
-//! running sum of `vx`, `vz` (excluding the current frame) with `y` as is. [`Features::foot_positions`]
+//! running sum of the displacements before the current frame, with the height as is. [`Features::foot_positions`]
 //! is the reference result.
 
 use super::contacts::{contact_labels, find_feet};
@@ -93,8 +95,11 @@ pub struct FeatureLayout {
     pub joints: Vec<JointChannels>,
     /// Start of the translation group (= number of rotation channels).
     pub translations: usize,
-    /// Start of the root group `[vx, y, vz]`.
+    /// Start of the root group: one value per world axis, see `up`.
     pub root: usize,
+    /// The world axis (0, 1, 2) whose root value is the absolute height; the other two root
+    /// values are per-frame displacements.
+    pub up: usize,
     /// Start of the contact labels, one per foot.
     pub contacts: usize,
     /// Foot joints, in contact-channel order.
@@ -109,14 +114,15 @@ impl FeatureLayout {
         (0..self.joints.len()).filter(|&j| self.joints[j].rotation.is_some()).collect()
     }
 
-    /// A readable name for a channel, e.g. `LeftFoot.6d[2]`, `root.vx`, `contact.LeftToeBase`.
+    /// A readable name for a channel, e.g. `LeftFoot.6d[2]`, `root.vx`, `root.y` (height),
+    /// `contact.LeftToeBase`.
     pub fn channel_name(&self, skeleton: &Skeleton, channel: usize) -> String {
-        const ROOT: [&str; 3] = ["vx", "y", "vz"];
         if channel >= self.contacts {
             return format!("contact.{}", skeleton.joints[self.feet[channel - self.contacts]].name);
         }
         if channel >= self.root {
-            return format!("root.{}", ROOT[channel - self.root]);
+            let axis = channel - self.root;
+            return format!("root.{}{}", if axis == self.up { "" } else { "v" }, ["x", "y", "z"][axis]);
         }
         let within = |start: Option<usize>, width: usize| start.filter(|&s| (s..s + width).contains(&channel));
         for (j, entry) in self.joints.iter().enumerate() {
@@ -200,7 +206,8 @@ impl Features {
         let contacts = root + 3;
         let channels = contacts + feet.len();
         let chains = feet.iter().map(|&foot| skeleton.chain(foot)).collect();
-        let layout = FeatureLayout { channels, joints, translations, root, contacts, feet, chains };
+        let up = motion.up_axis();
+        let layout = FeatureLayout { channels, joints, translations, root, up, contacts, feet, chains };
 
         let labels = contact_labels(motion, &layout.feet, options.contact_speed);
         let mut data = Vec::with_capacity(frames * channels);
@@ -223,7 +230,7 @@ impl Features {
                 _ if f + 1 < frames => motion.translations[(f + 1) * n] - here,
                 _ => here - motion.translations[(f - 1) * n],
             };
-            data.extend([velocity.x, here.y, velocity.z]);
+            data.extend((0..3).map(|axis| if axis == up { here[axis] } else { velocity[axis] }));
             data.extend(labels[f * layout.feet.len()..(f + 1) * layout.feet.len()].iter().map(|&c| f32::from(u8::from(c))));
         }
         Ok(Features { layout, frames, data, template: motion.clone() })
@@ -239,8 +246,7 @@ impl Features {
         let mut rotations = Vec::with_capacity(frames * n);
         let mut translations = Vec::with_capacity(frames * n);
         // f64 keeps the integrated root path from drifting over long clips.
-        let start = self.root_start();
-        let (mut x, mut z) = (f64::from(start.x), f64::from(start.z));
+        let mut ground = self.root_start().to_array().map(f64::from);
         for f in 0..frames {
             let row = &data[f * layout.channels..(f + 1) * layout.channels];
             let source = if own_length { f } else { 0 };
@@ -257,9 +263,11 @@ impl Features {
                 translations.push(translation);
             }
             let root = &row[layout.root..layout.root + 3];
-            translations[f * n] = Vec3::new(x as f32, root[1], z as f32);
-            x += f64::from(root[0]);
-            z += f64::from(root[2]);
+            translations[f * n] =
+                Vec3::from_array(std::array::from_fn(|axis| if axis == layout.up { root[axis] } else { ground[axis] as f32 }));
+            for axis in (0..3).filter(|&axis| axis != layout.up) {
+                ground[axis] += f64::from(root[axis]);
+            }
         }
         Motion {
             skeleton: self.template.skeleton.clone(),
@@ -354,7 +362,7 @@ mod tests {
         assert_eq!(layout.animated_joints(), vec![0, 1, 2, 4, 5, 7]);
         assert_eq!(layout.translations, 36);
         assert_eq!(layout.joints[7].translation, Some(36));
-        assert_eq!(layout.root, 39);
+        assert_eq!((layout.root, layout.up), (39, 1));
         assert_eq!(layout.feet, vec![3, 6]);
         assert_eq!(layout.contacts, 42);
         assert_eq!(layout.channels, 44);
@@ -362,6 +370,7 @@ mod tests {
         assert_eq!(features.data.len(), 60 * 44);
         assert_eq!(layout.channel_name(&motion.skeleton, 8), "LeftUpLeg.6d[2]");
         assert_eq!(layout.channel_name(&motion.skeleton, 37), "Spine.y");
+        assert_eq!(layout.channel_name(&motion.skeleton, 40), "root.y");
         assert_eq!(layout.channel_name(&motion.skeleton, 41), "root.vz");
         assert_eq!(layout.channel_name(&motion.skeleton, 43), "contact.RightFoot");
         // Root velocity is the world displacement to the next frame.
@@ -406,6 +415,26 @@ mod tests {
         let unknown = FeatureOptions { exclude: vec!["Tail".into()], ..FeatureOptions::default() };
         let error = Features::encode(&motion, &unknown).unwrap_err();
         assert_eq!(error.to_string(), "no joint named `Tail` in the skeleton");
+    }
+
+    #[test]
+    fn z_up_clips_keep_height_absolute() {
+        // The same clip turned Z-up: the root's height moves to the z channel.
+        let mut motion = clip(40);
+        let turn = Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        for f in 0..40 {
+            motion.rotations[f * 10] = turn * motion.rotations[f * 10];
+            motion.translations[f * 10] = turn * motion.translations[f * 10];
+        }
+        let features = Features::encode(&motion, &FeatureOptions::default()).unwrap();
+        let layout = &features.layout;
+        assert_eq!(layout.up, 2);
+        assert_eq!(layout.channel_name(&motion.skeleton, layout.root + 1), "root.vy");
+        let row = &features.data[5 * layout.channels..6 * layout.channels];
+        assert_eq!(row[layout.root + 2], motion.translations[50].z);
+        let back = features.decode(&features.data, 40);
+        let worst = motion.world_positions().iter().zip(back.world_positions()).map(|(a, b)| a.distance(b)).fold(0.0, f32::max);
+        assert!(worst < 1e-5);
     }
 
     #[test]

@@ -59,6 +59,26 @@ impl Motion {
         self.world_transforms().0
     }
 
+    /// The world axis the character stands along: Y (1), as BVH intends, or Z (2) for clips
+    /// exported Z-up; whichever of the two the joints spread further along, on average over (up
+    /// to 64 evenly spaced) frames. A clip without frames uses its rest pose.
+    pub fn up_axis(&self) -> usize {
+        let (frames, n) = (self.frames(), self.skeleton.len());
+        if frames == 0 {
+            return self.skeleton.up_axis();
+        }
+        let positions = self.world_positions();
+        let mut spread = [0.0f32; 3];
+        for f in (0..frames).step_by(frames.div_ceil(64)) {
+            let pose = &positions[f * n..(f + 1) * n];
+            for (axis, total) in spread.iter_mut().enumerate() {
+                let (lo, hi) = pose.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
+                *total += hi - lo;
+            }
+        }
+        if spread[2] > spread[1] { 2 } else { 1 }
+    }
+
     /// World positions of the end sites, row-major `frames × joints` (`None` where a joint has
     /// no end site).
     pub fn world_end_sites(&self) -> Vec<Option<Vec3>> {

@@ -69,9 +69,10 @@ fn features_round_trip_keeps_world_positions() {
         let (direct, written) = (max_error(&motion, &back), max_error(&motion, &reread));
         let animated = features.layout.animated_joints().len();
         println!(
-            "{name}: {animated}/{} joints animated, {} channels; max error {direct:.2e} (decoded), {written:.2e} (via Euler) × height {:.3}",
+            "{name}: {animated}/{} joints animated, {} channels, up axis {}; max error {direct:.2e} (decoded), {written:.2e} (via Euler) × height {:.3}",
             motion.skeleton.len(),
             features.layout.channels,
+            features.layout.up,
             motion.skeleton.height()
         );
         assert!(direct <= 1e-4 && written <= 1e-4, "{name}: {direct:e}, {written:e}");
