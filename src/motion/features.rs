@@ -6,7 +6,9 @@
 //!
 //! 1. **Rotations**, from channel 0: for each *animated* joint in skeleton order, 6 values, the
 //!    first two rows of its local rotation matrix (GANimator's 6D, see [`super::rotation`]);
-//!    `layout.joints[j].rotation` is where joint `j`'s six start.
+//!    `layout.joints[j].rotation` is where joint `j`'s six start. Decode `(a, b)` as rows
+//!    `r0 = a/|a|`, `r1 = (b − (r0·b) r0)/|…|`, `r2 = r0 × r1`; the matrix acts on column vectors
+//!    (world = parent_world · local, position = parent_position + parent_world · translation).
 //! 2. **Translations**, from `layout.translations`: for each joint other than the root whose local
 //!    translation moves during the clip (non-root position channels that really change), 3
 //!    values, its translation in its parent's frame (x, y, z, file units);
@@ -31,8 +33,8 @@
 //! `layout.chains[n]` (root → `feet[n]`), its rotation is the 6D at `joints[j].rotation` or else
 //! [`Features::static_rotation`]; its translation is at `joints[j].translation` or else
 //! [`Features::static_translation`]; the root's position is [`Features::root_start`] plus the
-//! running sum of the displacements before the current frame, with the height as is. [`Features::foot_positions`]
-//! is the reference result.
+//! running sum of the displacements before the current frame, with the height as is.
+//! [`Features::foot_positions`] is the reference result.
 
 use super::contacts::{contact_labels, find_feet};
 use super::rotation::{angle_between, quat_from_6d, quat_to_6d};
