@@ -4,6 +4,7 @@
 
 pub mod bvh;
 pub mod motion;
+pub mod rng;
 
 #[cfg(target_arch = "wasm32")]
 pub mod app;
