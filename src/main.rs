@@ -10,5 +10,13 @@ fn main() -> std::process::ExitCode {
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
+    // Without an explicit call, wasm-ld treats the binary as a "command" and re-runs every static
+    // constructor (cubecl's kernel registries) at the start of each call from JS into wasm, which
+    // makes every callback slower than the last. One call here, before anything else, stops that.
+    unsafe extern "C" {
+        fn __wasm_call_ctors();
+    }
+    // SAFETY: runs the linker-generated constructors exactly once, before any other Rust code.
+    unsafe { __wasm_call_ctors() };
     motif::app::start();
 }

@@ -76,11 +76,15 @@ impl Clip {
         let positions = b.joints.iter().filter(|j| j.channels.iter().any(|c| !c.is_rotation())).count();
         vec![
             ("joints", b.joints.len().to_string()),
-            ("channels", format!("{} per frame ({positions} joints with positions)", b.channels_per_frame)),
+            ("channels", format!("{} per frame; positions on {positions} joint{}", b.channels_per_frame, plural(positions))),
             ("frames", b.frames().to_string()),
             ("frame rate", format!("{:.2} fps", self.fps())),
             ("duration", format!("{:.2} s", self.duration())),
             ("root", b.joints.first().map(|j| j.name.clone()).unwrap_or_default()),
         ]
     }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
 }

@@ -20,7 +20,7 @@ impl Compute {
     pub fn cpu(reason: &str) -> Compute {
         Compute {
             device: Device::flex(),
-            label: format!("CPU (flex backend in wasm): {reason}. Training works, only slower."),
+            label: format!("CPU (burn's flex backend in wasm): {reason}. Training works, only slower."),
             gpu: false,
             lost: Arc::default(),
         }
@@ -43,7 +43,11 @@ pub async fn acquire() -> Compute {
             setup.device.set_device_lost_callback(move |_reason, _message| flag.store(true, Ordering::Relaxed));
             Compute { device, label: format!("WebGPU: {name}{fallback}"), gpu: true, lost }
         }
-        Err(error) => Compute::cpu(&format!("WebGPU did not start ({error})")),
+        // wgpu's message lists every backend it tried; the gist is that WebGPU gave no adapter.
+        Err(error) => {
+            web_sys::console::warn_1(&format!("WebGPU: {error}").into());
+            Compute::cpu("WebGPU offers no adapter here")
+        }
     }
 }
 

@@ -4,6 +4,7 @@
 use super::plot;
 use crate::gan::{self, Config, Preset, Trainer};
 use crate::motion::Motion;
+use crate::motion::features::FeatureOptions;
 use burn::prelude::Device;
 
 /// Preset ids and what the menu says. `test` exists so the browser tests (and a curious class)
@@ -50,7 +51,7 @@ pub struct Training {
 impl Training {
     pub fn start(motion: &Motion, preset: &str, device: &Device) -> Result<Training, String> {
         let config = config(preset)?;
-        let clip = gan::clip::prepare(motion).map_err(|e| e.to_string())?;
+        let clip = gan::clip::Prepared::new(motion, FeatureOptions::default())?;
         let trainer = Trainer::new(clip.train_data(), config, device).map_err(|e| e.to_string())?;
         Ok(Training { trainer, clip, last_losses: gan::Losses::default() })
     }
@@ -98,7 +99,8 @@ impl Model {
         seed: u64,
         structure: usize,
     ) -> Result<Motion, String> {
-        self.0.generate(device, frames, seed, structure).await
+        let options = gan::clip::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
+        self.0.generate_async(device, frames, &options).await
     }
 
     pub fn to_bytes(&self) -> Vec<u8> {

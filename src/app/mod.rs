@@ -94,6 +94,8 @@ pub struct App {
     losses: Vec<plot::Point>,
     result: Option<Resized>,
     generating: bool,
+    /// Settings changed while generating: generate again when that run ends.
+    generate_again: bool,
     share_link: Option<String>,
     compare: Option<compare::Outcome>,
     comparing: bool,
@@ -136,6 +138,7 @@ impl Component for App {
             losses: Vec::new(),
             result: None,
             generating: false,
+            generate_again: false,
             share_link: None,
             compare: None,
             comparing: false,
@@ -269,6 +272,9 @@ impl Component for App {
             }
             Msg::Generated(result) => {
                 self.generating = false;
+                if std::mem::take(&mut self.generate_again) {
+                    self.generate(ctx);
+                }
                 match result {
                     Ok(result) => {
                         self.result = Some(result);
@@ -403,6 +409,7 @@ impl App {
         if matches!(self.training, Training::Running { .. }) {
             return;
         }
+        let (motion, preset, compute) = (Rc::new(clip.motion.clone()), self.preset.clone(), compute.clone());
         let cancel = Rc::new(Cell::new(false));
         self.training = Training::Running { status: None, cancel: cancel.clone() };
         self.losses.clear();
@@ -410,7 +417,6 @@ impl App {
         self.compare = None;
         self.show(false);
         let link = ctx.link().clone();
-        let (motion, preset, compute) = (Rc::new(clip.motion.clone()), self.preset.clone(), compute.clone());
         wasm_bindgen_futures::spawn_local(train::run(motion, preset, compute, cancel, move |update| {
             link.send_message(Msg::Training(update))
         }));
@@ -423,6 +429,7 @@ impl App {
             return;
         };
         if self.generating {
+            self.generate_again = true;
             return;
         }
         self.generating = true;

@@ -40,8 +40,9 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
     let ratio = target as f64 / frames.max(1) as f64;
     let onunit = link
         .callback(|e: Event| Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value())));
+    // An unfinished number ("1.") reads as NaN and is ignored until it parses.
     let onvalue =
-        link.callback(|e: Event| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
+        link.callback(|e: InputEvent| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
     let onslider = {
         let unit = app.target.unit;
         link.callback(move |e: InputEvent| {
@@ -61,7 +62,7 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
             <h2>{"Resize"}</h2>
             <div class="row">
                 <label for="length-value">{"Length"}</label>
-                <input type="number" id="length-value" min="0" step="any" value={app.target.value.to_string()} onchange={onvalue}/>
+                <input type="number" id="length-value" min="0" step="any" value={app.target.value.to_string()} oninput={onvalue}/>
                 <select id="length-unit" aria-label="Length unit" onchange={onunit}>
                     { unit_option("frames", "frames", Unit::Frames) }
                     { unit_option("seconds", "seconds", Unit::Seconds) }
@@ -144,8 +145,9 @@ fn training(app: &App) -> Html {
 pub fn result(app: &App, ctx: &Context<App>) -> Html {
     let Training::Trained { model, .. } = &app.training else { return html! {} };
     let link = ctx.link();
-    let onseed = link.callback(|e: Event| {
-        Msg::Seed(e.target_unchecked_into::<HtmlInputElement>().value_as_number().max(0.0) as u64)
+    let onseed = link.batch_callback(|e: InputEvent| {
+        let seed = e.target_unchecked_into::<HtmlInputElement>().value_as_number();
+        (seed.is_finite() && seed >= 0.0).then(|| Msg::Seed(seed as u64))
     });
     let onstructure = link
         .callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
@@ -160,7 +162,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
                 <button id="variation" onclick={link.callback(|_| Msg::NewVariation)} disabled={app.generating}
                     title="Generate with a new seed (n)">{"New variation"}</button>
                 <label for="seed">{"Seed"}</label>
-                <input type="number" id="seed" min="0" step="1" value={app.seed.to_string()} onchange={onseed}/>
+                <input type="number" id="seed" min="0" step="1" value={app.seed.to_string()} oninput={onseed}/>
             </div>
             <div class="row">
                 <label for="structure" title="0: free recombination; higher levels keep more of the original's order">{"Structure"}</label>
@@ -183,7 +185,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
                 </button>
             </div>
             if let Some(url) = &app.share_link {
-                <input type="text" id="share-link" readonly=true value={url.clone()} aria-label="Share link"/>
+                <input type="text" id="share-link" readonly={true} value={url.clone()} aria-label="Share link"/>
             }
         </section>
     }

@@ -67,8 +67,8 @@ pub fn canvas(app: &App, ctx: &Context<App>) -> Html {
     let onmousemove = with(|v, e| v.pointer_move(e.offset_x() as f64, e.offset_y() as f64));
     let onmouseup = with(|v, _| v.pointer_up());
     let viewer = app.viewer.clone();
+    // yew's wheel listener is passive (no preventDefault); the page itself does not scroll.
     let onwheel = Callback::from(move |e: WheelEvent| {
-        e.prevent_default();
         if let Some(v) = &viewer {
             v.borrow_mut().zoom(e.delta_y());
         }
@@ -109,8 +109,8 @@ pub fn transport(app: &App, ctx: &Context<App>) -> Html {
         <div class="transport">
             // Its label is written by `show_time`, which sees the clip end and pause.
             <button id="play" onclick={act(|| Action::TogglePlay)} title="Play / pause (space)"></button>
-            <button onclick={act(|| Action::Step(-1))} title="Previous frame (←)" aria-label="Previous frame">{"⏮"}</button>
-            <button onclick={act(|| Action::Step(1))} title="Next frame (→)" aria-label="Next frame">{"⏭"}</button>
+            <button onclick={act(|| Action::Step(-1))} title="Previous frame (←)" aria-label="Previous frame">{"◀"}</button>
+            <button onclick={act(|| Action::Step(1))} title="Next frame (→)" aria-label="Next frame">{"▶"}</button>
             <input type="range" class="scrub" id="scrub" min="0" max={duration.to_string()} step="any"
                 aria-label="Time in seconds" oninput={onscrub}/>
             <span class="readout" id="readout" aria-live="off"></span>
@@ -145,6 +145,6 @@ pub fn show_time(player: &Player, track: &Track) {
         scrub.unchecked_into::<HtmlInputElement>().set_value_as_number(player.time);
     }
     if let Some(play) = document.get_element_by_id("play") {
-        play.set_text_content(Some(if player.playing { "⏸ Pause" } else { "▶ Play" }));
+        play.set_text_content(Some(if player.playing { "Pause" } else { "Play" }));
     }
 }

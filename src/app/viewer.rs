@@ -7,7 +7,7 @@ use super::dom;
 use crate::motion::Motion;
 use crate::motion::contacts;
 use crate::motion::features::FeatureOptions;
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4, camera};
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::JsCast;
@@ -113,8 +113,8 @@ impl Camera {
 
     fn matrix(&self, aspect: f32) -> Mat4 {
         let near = self.distance * 0.01;
-        let projection = Mat4::perspective_rh_gl(FOV_Y, aspect.max(0.1), near, self.distance * 100.0);
-        projection * Mat4::look_at_rh(self.eye(), self.target, Vec3::Y)
+        let projection = camera::rh::proj::opengl::perspective(FOV_Y, aspect.max(0.1), near, self.distance * 100.0);
+        projection * camera::rh::view::look_at_mat4(self.eye(), self.target, Vec3::Y)
     }
 
     /// Fits a bounding box, looking from the front and a little above.
@@ -409,7 +409,7 @@ impl Viewer {
 
         // The root's shadow: a disc on the ground under it.
         let root = pose[0];
-        let radius = self.cell * 0.8;
+        let radius = self.cell * 0.35;
         c.set_fill_style_str(theme.shadow);
         c.begin_path();
         for k in 0..24 {

@@ -2,8 +2,7 @@
 // servers, artifacts, and Motif's own reader for downloaded files.
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { startServers } from './server.mjs';
@@ -28,8 +27,9 @@ export async function servers() {
 export async function launch({ webgpu }) {
   const args = [
     '--headless=new', '--no-sandbox', '--disable-background-networking', '--disable-component-update',
-    '--disable-sync', '--no-first-run', `--user-data-dir=${mkdtempSync(join(tmpdir(), 'motif-chromium-'))}`,
+    '--disable-sync', '--no-first-run',
   ];
+  // playwright gives every launch a fresh temporary profile (the --user-data-dir of toolchain.md).
   if (webgpu) args.push('--enable-unsafe-webgpu');
   return chromium.launch({ executablePath: '/usr/bin/chromium', args, headless: true });
 }
@@ -106,4 +106,12 @@ export async function download(page, name) {
 /** Long tasks (≥ 50 ms, as Chromium reports them) that started inside [start, end]. */
 export async function longTasks(page, { start, end }) {
   return page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e), [start, end]);
+}
+
+/** Generates with `seed` (after training's automatic first result) and waits for that result. */
+export async function generate(page, seed) {
+  await page.waitForSelector('#result-info');
+  await page.fill('#seed', String(seed));
+  await page.click('#generate');
+  await page.waitForFunction((s) => document.querySelector('#result-info')?.textContent.includes(`seed ${s},`), seed);
 }

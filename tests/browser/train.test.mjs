@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
-  CLIP, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, train, download, inspectFrames,
+  CLIP, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, train, download, generate, inspectFrames,
   longTasks,
 } from './common.mjs';
 
@@ -31,10 +31,9 @@ for (const webgpu of [true, false]) {
       console.log(`${name}: training took ${((window.end - window.start) / 1000).toFixed(1)} s, long tasks: ${JSON.stringify(tasks)}`);
       await screenshot(page, `trained-${name}`);
       assert.deepEqual(tasks, [], 'no main-thread task over 50 ms during training');
-      await page.click('#generate');
-      await page.waitForSelector('#result-info');
+      await generate(page, 5);
       const { path, suggested } = await download(page, `result-${name}.bvh`);
-      assert.match(suggested, /^pybvh_bvh_example_mixed_orders-110f-seed\d+\.bvh$/);
+      assert.equal(suggested, 'pybvh_bvh_example_mixed_orders-110f-seed5.bvh');
       assert.equal(inspectFrames(path), TARGET, 'downloaded BVH has the target frame count');
       await screenshot(page, `result-${name}`);
       assert.deepEqual(page.errors, []);
@@ -51,9 +50,7 @@ test('a share link reproduces the same downloaded file', { skip: !haveShared && 
     const page = await openPage(browser, `${srv.app}/?clip=${encodeURIComponent(clipUrl)}`);
     await page.waitForFunction((clip) => document.querySelector('#source').textContent.includes(clip), CLIP);
     await train(page, 90);
-    await page.fill('#seed', '7');
-    await page.click('#generate');
-    await page.waitForSelector('#result-info');
+    await generate(page, 7);
     const first = await download(page, 'share-first.bvh');
     await page.click('#share');
     const link = await page.inputValue('#share-link');
@@ -62,7 +59,7 @@ test('a share link reproduces the same downloaded file', { skip: !haveShared && 
 
     const again = await openPage(browser, link);
     await again.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, { timeout: 240_000 });
-    await again.waitForSelector('#result-info');
+    await again.waitForFunction(() => document.querySelector('#result-info')?.textContent.includes('seed 7,'));
     const second = await download(again, 'share-second.bvh');
     assert.equal(second.suggested, first.suggested);
     assert.ok(readFileSync(first.path).equals(readFileSync(second.path)), 'same bytes');

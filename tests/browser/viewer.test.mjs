@@ -19,7 +19,7 @@ test('the demo clip plays on first visit', async () => {
   const readout = await page.textContent('#readout');
   assert.match(readout, /frame \d+ \/ \d+/);
   await page.keyboard.press(' ');
-  assert.match(await page.textContent('#play'), /Play/, 'space pauses');
+  await page.waitForFunction(() => document.querySelector('#play').textContent === 'Play'); // space paused it
   const paused = await page.textContent('#readout');
   await page.keyboard.press('ArrowRight');
   await page.waitForFunction((before) => document.querySelector('#readout').textContent !== before, paused);
