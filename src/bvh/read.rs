@@ -79,12 +79,12 @@ fn hierarchy(c: &mut Cursor) -> Result<(Vec<Joint>, usize), ParseError> {
             return Err(c.error(&token, message));
         } else {
             let repeated = ["OFFSET", "CHANNELS", "End"].iter().any(|k| is(word, k));
-            let expected = if repeated {
+            let message = if repeated {
                 format!("{} given twice for joint '{}'", if is(word, "End") { "End Site" } else { word }, joint.name)
             } else {
                 format!("unexpected {} in joint '{}' (expected OFFSET, CHANNELS, JOINT, End Site or '}}')", quote(word), joint.name)
             };
-            return Err(c.error(&token, expected));
+            return Err(c.error(&token, message));
         }
     }
 }
@@ -95,11 +95,14 @@ fn start_joint(c: &mut Cursor, joints: &mut Vec<Joint>, parent: Option<usize>, c
     let rest = c.rest_of_line();
     // Names run to the end of the line (a few exporters use spaces); some put the `{` there too.
     let (name, brace) = match rest.strip_suffix('{') {
-        Some(name) => (name.trim_end(), true),
+        Some(name) => (name.trim_end_matches(|c: char| c.is_ascii_whitespace()), true),
         None => (rest, false),
     };
     if name.is_empty() {
         return Err(c.error_at_line(line, format!("expected a joint name after {}", if parent.is_some() { "JOINT" } else { "ROOT" })));
+    }
+    if name.contains(['{', '}']) {
+        return Err(c.error_at_line(line, format!("joint name {} contains a brace", quote(name))));
     }
     if !brace {
         c.keyword("{")?;
@@ -269,7 +272,7 @@ impl<'a> Cursor<'a> {
         let rest = &self.text[self.pos..];
         let end = rest.find('\n').unwrap_or(rest.len());
         self.pos += end;
-        rest[..end].trim()
+        rest[..end].trim_matches(|c: char| c.is_ascii_whitespace())
     }
 
     fn expect(&mut self, what: &str) -> Result<Token<'a>, ParseError> {
@@ -486,6 +489,7 @@ mod tests {
             ("HIERARCHY\nROOT a\n{\n\tOFFSET 0 0 0\n\tJOINT b\n\t{\n\t\tOFFSET 0 0 0\n\t}\n".into(), 8, None, "unexpected end of file: missing '}' for joint 'a' (opened on line 2)"),
             (SAMPLE.replace("}\nMOTION", "}\n}\nMOTION"), 16, Some(1), "unexpected '}' (expected ROOT or MOTION)"),
             ("HIERARCHY\nROOT\n{\n".into(), 2, None, "expected a joint name after ROOT"),
+            ("HIERARCHY\nROOT a{b {\n".into(), 2, None, "joint name 'a{b' contains a brace"),
             (SAMPLE.replace("Frames: 2", "Frames: two"), 17, Some(9), "Frames: expects a whole number, found 'two'"),
             (SAMPLE.replace("Frames: 2", "Frame: 2"), 17, Some(1), "unexpected 'Frame:' (expected 'Frames:')"),
             (SAMPLE.replace("Frame Time: .0083333", "Frame Time: 0"), 18, Some(13), "Frame Time: expects a positive number of seconds, found '0'"),

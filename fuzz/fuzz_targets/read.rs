@@ -1,0 +1,25 @@
+//! Any text: `read` returns Ok or Err without panicking, and whatever it reads writes back to
+//! text that reads to the same hierarchy and values, with no warnings.
+#![no_main]
+
+// The app uses helpers of the module that the reader does not.
+#[allow(dead_code)]
+#[path = "../../src/bvh/mod.rs"]
+mod bvh;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let text = String::from_utf8_lossy(data);
+    let Ok(first) = bvh::read(&text) else { return };
+    let written = bvh::write(&first);
+    let second = bvh::read(&written).unwrap_or_else(|e| panic!("written text does not read: {e}\n{written}"));
+    assert!(second.warnings.is_empty(), "{:?}", second.warnings);
+    assert_eq!((first.frame_time, first.frames(), first.joints.len()), (second.frame_time, second.frames(), second.joints.len()));
+    for (a, b) in first.joints.iter().zip(&second.joints) {
+        assert_eq!((&a.name, a.parent, a.offset, &a.channels, a.end_site), (&b.name, b.parent, b.offset, &b.channels, b.end_site));
+        // Compared per joint: a file may list CHANNELS after a child block, which moves the slots.
+        for frame in 0..first.frames() {
+            let n = a.channels.len();
+            assert_eq!(first.frame(frame)[a.first_channel..][..n], second.frame(frame)[b.first_channel..][..n]);
+        }
+    }
+});
