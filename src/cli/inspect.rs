@@ -1,6 +1,10 @@
 //! `motif inspect` and `motif convert`.
 
 use super::{Failure, read_bvh};
+use motif::bvh::Channel;
+use motif::motion::Motion;
+use motif::motion::contacts::find_feet;
+use motif::motion::features::{FeatureOptions, static_joints};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -20,11 +24,55 @@ pub struct ConvertArgs {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let bvh = read_bvh(&args.file)?;
-    println!("joints: {}", bvh.joints.len());
+    let motion = Motion::from_bvh(&bvh);
+    let skeleton = &motion.skeleton;
+    let names = |joints: &mut dyn Iterator<Item = usize>| {
+        let list: Vec<&str> = joints.map(|j| skeleton.joints[j].name.as_str()).collect();
+        if list.is_empty() { "none".to_string() } else { list.join(", ") }
+    };
+    let end_sites = skeleton.joints.iter().filter(|j| j.end_site.is_some()).count();
+    println!("file:       {}", args.file.display());
+    println!("joints:     {} (+{end_sites} end sites), root {}", skeleton.len(), skeleton.joints[0].name);
+    println!("channels:   {} per frame ({})", bvh.channels_per_frame, channel_layout(&bvh));
+    println!("frames:     {}", motion.frames());
+    println!("fps:        {:.3} (frame time {})", motion.fps(), bvh.frame_time);
+    println!("duration:   {:.3} s", motion.duration());
+    println!("height:     {:.3} units", skeleton.height());
+    println!("feet:       {}", names(&mut find_feet(skeleton).into_iter()));
+    let statics = static_joints(&motion, FeatureOptions::default().static_epsilon);
+    let count = statics.iter().filter(|&&s| s).count();
+    println!("static:     {count} joints: {}", names(&mut (0..statics.len()).filter(|&j| statics[j])));
+    println!("warnings:   {}", bvh.warnings.len());
+    for warning in &bvh.warnings {
+        println!("  line {}: {}", warning.line, warning.message);
+    }
     Ok(())
+}
+
+/// Counts of each distinct channel list, e.g. `30× ZYX, 1× XYZ+ZYX`.
+fn channel_layout(bvh: &motif::bvh::Bvh) -> String {
+    let axes = |channels: &[Channel], rotation: bool| -> String {
+        channels.iter().filter(|c| c.is_rotation() == rotation).map(|c| ["X", "Y", "Z"][c.axis()]).collect()
+    };
+    let mut groups: Vec<(String, usize)> = Vec::new();
+    for joint in &bvh.joints {
+        let positions = axes(&joint.channels, false);
+        let rotations = axes(&joint.channels, true);
+        let key = if positions.is_empty() { format!("rot {rotations}") } else { format!("pos {positions} rot {rotations}") };
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, n)) => *n += 1,
+            None => groups.push((key, 1)),
+        }
+    }
+    groups.iter().map(|(key, n)| format!("{n}× {key}")).collect::<Vec<_>>().join(", ")
 }
 
 pub fn convert(args: ConvertArgs) -> Result<(), Failure> {
     let bvh = read_bvh(&args.input)?;
-    std::fs::write(&args.output, motif::bvh::write(&bvh)).map_err(|e| Failure::io(&args.output, e))
+    let output = match args.fps {
+        None => bvh,
+        Some(fps) if fps.is_finite() && fps > 0.0 => Motion::from_bvh(&bvh).resample_fps(fps).to_bvh(),
+        Some(fps) => return Err(Failure(format!("--fps {fps}: expected a positive frame rate"))),
+    };
+    std::fs::write(&args.output, motif::bvh::write(&output)).map_err(|e| Failure::io(&args.output, e))
 }

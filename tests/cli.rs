@@ -1,0 +1,68 @@
+//! The `motif` binary as a user runs it: exit codes and one-line `FILE:LINE: message` errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn motif(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_motif")).args(args).output().expect("the motif binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("motif-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+const TINY: &str = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n  JOINT LeftFoot\n  {\n    OFFSET 1 -5 0\n    CHANNELS 3 Zrotation Yrotation Xrotation\n    End Site\n    {\n      OFFSET 0 -1 1\n    }\n  }\n}\nMOTION\nFrames: 2\nFrame Time: 0.0333333\n0 5 0 0 0 0 0 0 0\n1 5 0 0 10 0 0 0 5\n";
+
+#[test]
+fn malformed_file_fails_with_one_line_naming_file_and_line() {
+    let path = scratch("bad.bvh");
+    std::fs::write(&path, TINY.replace("1 5 0 0 10 0 0 0 5", "1 5 0 0 10 0 0 0")).unwrap();
+    let out = motif(&["inspect", path.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let line = stderr.trim_end();
+    assert_eq!(line.lines().count(), 1, "one line: {line:?}");
+    assert!(line.starts_with(&format!("{}:21: ", path.display())), "{line}");
+    assert!(line.contains("expected 9 values, found 8"), "{line}");
+}
+
+#[test]
+fn missing_file_fails_cleanly() {
+    let out = motif(&["inspect", "/nonexistent/clip.bvh"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8(out.stderr).unwrap().starts_with("/nonexistent/clip.bvh: "));
+}
+
+#[test]
+fn inspect_prints_summary_and_convert_changes_rate() {
+    let input = scratch("tiny.bvh");
+    std::fs::write(&input, TINY).unwrap();
+    let out = motif(&["inspect", input.to_str().unwrap()]);
+    assert!(out.status.success());
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("joints:     2"), "{stdout}");
+    assert!(stdout.contains("frames:     2"), "{stdout}");
+    assert!(stdout.contains("feet:       LeftFoot"), "{stdout}");
+
+    let output = scratch("tiny60.bvh");
+    let out = motif(&["convert", input.to_str().unwrap(), "-o", output.to_str().unwrap(), "--fps", "60"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let converted = motif::bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap();
+    assert_eq!(converted.frames(), 3);
+    assert!((converted.frame_time - 1.0 / 60.0).abs() < 1e-6);
+}
+
+#[test]
+fn inspect_reads_every_shared_file() {
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh"));
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        eprintln!("skipped: {} is absent, the real BVH files were not inspected", dir.display());
+        return;
+    };
+    for path in entries.map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "bvh")) {
+        let out = motif(&["inspect", path.to_str().unwrap()]);
+        assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
+    }
+}
