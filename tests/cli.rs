@@ -18,13 +18,14 @@ const TINY: &str = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposit
 #[test]
 fn malformed_file_fails_with_one_line_naming_file_and_line() {
     let path = scratch("bad.bvh");
-    std::fs::write(&path, TINY.replace("1 5 0 0 10 0 0 0 5", "1 5 0 0 10 0 0 0")).unwrap();
+    // A short line in the middle is an error (only a short last line reads as a truncated file).
+    std::fs::write(&path, TINY.replace("1 5 0 0 10 0 0 0 5\n", "1 5 0 0 10 0 0 0\n2 5 0 0 20 0 0 0 9\n")).unwrap();
     let out = motif(&["inspect", path.to_str().unwrap()]);
     assert!(!out.status.success());
     let stderr = String::from_utf8(out.stderr).unwrap();
     let line = stderr.trim_end();
     assert_eq!(line.lines().count(), 1, "one line: {line:?}");
-    assert!(line.starts_with(&format!("{}:21: ", path.display())), "{line}");
+    assert!(line.starts_with(&format!("{}:20: ", path.display())), "{line}");
     assert!(line.contains("expected 9 values, found 8"), "{line}");
 }
 
