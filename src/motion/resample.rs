@@ -11,8 +11,9 @@ impl Motion {
         if frames == 0 {
             return Motion { frame_time: 1.0 / fps, ..self.clone() };
         }
-        // The small slack keeps a duration that is a whole number of new frames from losing one.
-        let count = (self.duration() * fps + 1e-6).floor() as usize + 1;
+        // Frame times are written rounded (0.0333333): a thousandth of a frame of slack keeps a
+        // duration that is a whole number of new frames from losing the last one.
+        let count = (self.duration() * fps + 1e-3).floor() as usize + 1;
         let step = self.fps() / fps;
         let times: Vec<f64> = (0..count).map(|k| (k as f64 * step).min((frames - 1) as f64)).collect();
         self.sample(&times, 1.0 / fps)
