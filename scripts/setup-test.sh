@@ -5,7 +5,6 @@ cd "$(dirname "$0")/.."
 
 need_apt=()
 command -v blender >/dev/null || need_apt+=(blender)
-command -v chromium >/dev/null || need_apt+=(chromium)
 [ -e /usr/share/vulkan/icd.d/lvp_icd.x86_64.json ] || ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1 || need_apt+=(mesa-vulkan-drivers)
 ldconfig -p | grep -q libvulkan.so.1 || need_apt+=(libvulkan1)
 if [ ${#need_apt[@]} -gt 0 ]; then
@@ -14,5 +13,5 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${need_apt[@]}"
 fi
 
-# The browser tests need the same wasm toolchain as the app.
-scripts/setup-app.sh
+# The browser tests need the app's wasm toolchain and Chromium.
+scripts/setup-app.sh --test
