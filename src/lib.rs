@@ -3,5 +3,6 @@
 //! The modules follow the pipeline: `bvh` (files) → `motion` (skeleton, FK, features) → engines.
 
 pub mod bvh;
+pub mod demo;
 pub mod motion;
 pub mod rng;

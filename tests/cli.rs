@@ -67,3 +67,18 @@ fn inspect_reads_every_shared_file() {
         assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
     }
 }
+
+#[test]
+fn demo_writes_a_clip_and_rejects_bad_lengths() {
+    let output = scratch("demo.bvh");
+    let out = motif(&["demo", "-o", output.to_str().unwrap(), "--seconds", "6", "--seed", "5"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let clip = motif::bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap();
+    assert_eq!((clip.joints.len(), clip.frames()), (31, 180));
+
+    let out = motif(&["demo", "-o", output.to_str().unwrap(), "--seconds", "1"]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("seconds"), "{stderr}");
+}

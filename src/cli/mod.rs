@@ -2,6 +2,7 @@
 //!
 //! Each subcommand lives in its own file; errors print as one line `FILE:LINE: message`.
 
+mod demo;
 mod inspect;
 
 use clap::{Parser, Subcommand};
@@ -20,6 +21,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Rewrite a BVH file, optionally at another frame rate.
     Convert(inspect::ConvertArgs),
+    /// Write the synthetic demo dance (a seeded sequence of distinct moves) as a BVH file.
+    Demo(demo::Args),
 }
 
 /// A failure to report as one line and a non-zero exit.
@@ -41,6 +44,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(args),
         Command::Convert(args) => inspect::convert(args),
+        Command::Demo(args) => demo::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
