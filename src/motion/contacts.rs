@@ -3,7 +3,8 @@
 //! Feet are found by name (`LeftFoot`, `RightToeBase`, `mixamorig:LeftToe_End`, `foot.L`,
 //! `l_ankle`, `Bip01 R Toe0`, …): per side the ankle/foot joint nearest the root and the toe below
 //! it. When no name matches, the fallback is topological: the leaf joints lowest in the rest pose
-//! (the ends of the legs) and their parents when those are near the ground too. A foot is in
+//! (or in the first frame, when the rest pose does not stand) — the ends of the legs — and their
+//! parents when those are near the ground too. A foot is in
 //! contact while its speed stays under a threshold given in skeleton heights per second, so one
 //! setting fits any unit and frame rate.
 
@@ -115,24 +116,29 @@ pub fn feet_by_name(skeleton: &Skeleton) -> Vec<usize> {
     feet
 }
 
-/// Feet by shape, in the rest pose along [`Skeleton::up_axis`]: the leaves whose lowest point
-/// (the joint or its end site) lies within 10% of the skeleton height of the lowest point of all.
-/// They are grouped by leg (their nearest ancestor more than 25% of the height up), and each leg
-/// gives its lowest leaf and that leaf's parent when the parent lies within 15% too (toe and
-/// ankle). The root is never a foot.
-pub fn feet_by_topology(skeleton: &Skeleton) -> Vec<usize> {
-    let up = skeleton.up_axis();
-    let rest = skeleton.rest_positions();
-    let children = skeleton.children();
-    let lowest = |j: usize| {
-        let end = skeleton.joints[j].end_site.map_or(f32::INFINITY, |e| (rest[j] + e)[up]);
-        rest[j][up].min(end)
+/// Feet by shape, in the rest pose along [`Skeleton::up_axis`] or, when the rest pose does not
+/// stand (see [`Skeleton::rest_pose_stands`]), in the motion's first frame along
+/// [`Motion::up_axis`]: the leaves whose lowest point (the joint or its end site) lies within 10%
+/// of the skeleton height of the lowest point of all. They are grouped by leg (their nearest
+/// ancestor more than 25% of the height up), and each leg gives its lowest leaf and that leaf's
+/// parent when the parent lies within 15% too (toe and ankle). The root is never a foot.
+pub fn feet_by_topology(motion: &Motion) -> Vec<usize> {
+    let skeleton = &motion.skeleton;
+    let (positions, end_sites, up) = if skeleton.rest_pose_stands() || motion.frames() == 0 {
+        let rest = skeleton.rest_positions();
+        let ends = skeleton.joints.iter().zip(&rest).map(|(j, at)| j.end_site.map(|e| *at + e)).collect();
+        (rest, ends, skeleton.up_axis())
+    } else {
+        let first = motion.slice(0..1);
+        (first.world_positions(), first.world_end_sites(), motion.up_axis())
     };
+    let children = skeleton.children();
+    let lowest = |j: usize| end_sites[j].map_or(positions[j][up], |e: Vec3| positions[j][up].min(e[up]));
     let Some(ground) = (0..skeleton.len()).map(lowest).min_by(f32::total_cmp) else {
         return Vec::new();
     };
     let height = skeleton.height();
-    let above = |j: usize| rest[j][up] - ground;
+    let above = |j: usize| positions[j][up] - ground;
     let leg = |leaf: usize| skeleton.chain(leaf).into_iter().rev().find(|&a| above(a) > 0.25 * height);
     let leaves = (0..skeleton.len()).filter(|&j| children[j].is_empty() && skeleton.parent(j).is_some());
     let mut best: Vec<(Option<usize>, usize)> = Vec::new();
@@ -158,9 +164,9 @@ pub fn feet_by_topology(skeleton: &Skeleton) -> Vec<usize> {
 }
 
 /// Feet by name, or by topology when no name matches.
-pub fn find_feet(skeleton: &Skeleton) -> Vec<usize> {
-    let by_name = feet_by_name(skeleton);
-    if by_name.is_empty() { feet_by_topology(skeleton) } else { by_name }
+pub fn find_feet(motion: &Motion) -> Vec<usize> {
+    let by_name = feet_by_name(&motion.skeleton);
+    if by_name.is_empty() { feet_by_topology(motion) } else { by_name }
 }
 
 /// Speed of each foot in units per second, row-major `frames × feet`: central differences inside
@@ -247,18 +253,35 @@ mod tests {
         skeleton(joints)
     }
 
+    /// A one-frame motion holding the rest pose.
+    fn still(skeleton: Skeleton) -> Motion {
+        let n = skeleton.len();
+        let translations = skeleton.joints.iter().map(|j| j.offset).collect();
+        Motion { skeleton, frame_time: 1.0 / 30.0, rotations: vec![glam::Quat::IDENTITY; n], translations }
+    }
+
     #[test]
     fn feet_by_name_and_by_topology() {
         let named = biped(["UpLeg", "Leg", "Foot", "ToeBase"]);
         assert_eq!(feet_by_name(&named), vec![4, 5, 8, 9]);
-        assert_eq!(find_feet(&named), vec![4, 5, 8, 9]);
+        assert_eq!(find_feet(&still(named.clone())), vec![4, 5, 8, 9]);
         // Anonymous names: the lowest leaves (toes) and their parents (ankles) are found.
         let mut anonymous = named.clone();
         for (n, joint) in anonymous.joints.iter_mut().enumerate() {
             joint.name = format!("j{n}");
         }
         assert!(feet_by_name(&anonymous).is_empty());
-        assert_eq!(find_feet(&anonymous), vec![4, 5, 8, 9]);
+        assert_eq!(find_feet(&still(anonymous.clone())), vec![4, 5, 8, 9]);
+        // A rest pose with every bone along +X says nothing: the first frame stands the rig up.
+        let mut flat = anonymous.clone();
+        for joint in &mut flat.joints[1..] {
+            joint.offset = Vec3::new(joint.offset.length(), 0.0, 0.0);
+        }
+        assert!(!flat.rest_pose_stands());
+        // (Rotations would do it in a real file; local translations are simpler here.)
+        let mut standing = still(flat);
+        standing.translations = anonymous.joints.iter().map(|j| j.offset).collect();
+        assert_eq!(find_feet(&standing), vec![4, 5, 8, 9]);
     }
 
     #[test]

@@ -181,23 +181,26 @@ mod tests {
 
     #[test]
     fn continuous_spin_is_unwrapped() {
-        // 720° about Y in 4° steps on a ZYX root, plus a wobble on the other axes.
+        // 720° in 4° steps about each axis of a ZYX root in turn (the middle one passes gimbal
+        // lock four times), the other two wobbling.
         let frames = 181;
-        let mut bvh = sample_bvh(frames);
-        for f in 0..frames {
-            let row = &mut bvh.values[f * 11..f * 11 + 11];
-            row[3] = 10.0 * (f as f32 * 0.1).sin();
-            row[4] = 4.0 * f as f32;
-            row[5] = 5.0;
-        }
-        let back = Motion::from_bvh(&bvh).to_bvh();
-        for f in 0..frames {
-            let (got, want) = (back.frame(f), bvh.frame(f));
-            for c in 3..6 {
-                assert!((got[c] - want[c]).abs() < 1e-3, "frame {f} channel {c}: {} vs {}", got[c], want[c]);
+        for spin in 3..6 {
+            let mut bvh = sample_bvh(frames);
+            for f in 0..frames {
+                let row = &mut bvh.values[f * 11..f * 11 + 11];
+                for c in 3..6 {
+                    row[c] = if c == spin { 4.0 * f as f32 } else { 10.0 * (f as f32 * 0.1 + c as f32).sin() };
+                }
             }
+            let back = Motion::from_bvh(&bvh).to_bvh();
+            for f in 0..frames {
+                let (got, want) = (back.frame(f), bvh.frame(f));
+                for c in 3..6 {
+                    assert!((got[c] - want[c]).abs() < 1e-3, "spin {spin} frame {f} channel {c}: {} vs {}", got[c], want[c]);
+                }
+            }
+            assert!((back.frame(frames - 1)[spin] - 720.0).abs() < 1e-3);
         }
-        assert!((back.frame(frames - 1)[4] - 720.0).abs() < 1e-3);
     }
 
     #[test]

@@ -182,7 +182,7 @@ impl Features {
         let excluded = joint_indices(skeleton, &options.exclude)?;
         let feet = match &options.feet {
             Some(names) => joint_indices(skeleton, names)?,
-            None => find_feet(skeleton),
+            None => find_feet(motion),
         };
         let still = static_joints(motion, options.static_epsilon);
         let reach = options.static_epsilon * skeleton.height();

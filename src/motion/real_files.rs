@@ -141,10 +141,10 @@ fn feet_found_by_name_on_every_file() {
         let mut want = want.to_vec();
         want.sort_by_key(|n| skeleton.find(n).unwrap());
         assert_eq!(feet, want, "{name}");
-        assert_eq!(find_feet(skeleton), feet_by_name(skeleton));
+        assert_eq!(find_feet(&motion), feet_by_name(skeleton));
         // The topology fallback finds leg ends too (the lowest leaves of the rest pose).
-        let mut anonymous = skeleton.clone();
-        anonymous.joints.iter_mut().enumerate().for_each(|(n, j)| j.name = format!("j{n}"));
+        let mut anonymous = motion.clone();
+        anonymous.skeleton.joints.iter_mut().enumerate().for_each(|(n, j)| j.name = format!("j{n}"));
         let fallback = find_feet(&anonymous);
         let found: Vec<&str> = fallback.iter().map(|&j| skeleton.joints[j].name.as_str()).collect();
         println!("{name}: feet {feet:?}; by topology {found:?}");

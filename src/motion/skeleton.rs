@@ -85,15 +85,19 @@ impl Skeleton {
     /// skeleton's bone-length span (the longest path through the tree, e.g. hand to foot), the
     /// span is used instead; a skeleton with no extent at all gets 1.
     pub fn height(&self) -> f32 {
-        let vertical = self.rest_extent(self.up_axis());
-        let span = self.bone_span();
-        if vertical > 0.0 && vertical >= 0.25 * span {
-            vertical
-        } else if span > 0.0 {
-            span
+        if self.rest_pose_stands() {
+            self.rest_extent(self.up_axis())
         } else {
-            1.0
+            let span = self.bone_span();
+            if span > 0.0 { span } else { 1.0 }
         }
+    }
+
+    /// Whether the rest pose looks like a standing character: its extent along the up axis is at
+    /// least a quarter of the bone span. Rokoko, for one, writes every OFFSET along +X.
+    pub fn rest_pose_stands(&self) -> bool {
+        let vertical = self.rest_extent(self.up_axis());
+        vertical > 0.0 && vertical >= 0.25 * self.bone_span()
     }
 
     /// Longest path between two joints or end sites, summing bone lengths.
