@@ -4,3 +4,5 @@
 
 pub mod bvh;
 pub mod motion;
+pub mod methods;
+pub mod metrics;

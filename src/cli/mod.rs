@@ -2,6 +2,8 @@
 //!
 //! Each subcommand lives in its own file; errors print as one line `FILE:LINE: message`.
 
+mod compare;
+mod eval;
 mod inspect;
 
 use clap::{Parser, Subcommand};
@@ -20,6 +22,10 @@ enum Command {
     Inspect(inspect::Args),
     /// Rewrite a BVH file, optionally at another frame rate.
     Convert(inspect::ConvertArgs),
+    /// Print every quality metric of RESULT against ORIGINAL.
+    Eval(eval::Args),
+    /// Run every method on one clip and print a markdown table of metrics and wall times.
+    Compare(compare::Args),
 }
 
 /// A failure to report as one line and a non-zero exit.
@@ -41,6 +47,8 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(args),
         Command::Convert(args) => inspect::convert(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -59,4 +67,14 @@ pub fn read_bvh(path: &std::path::Path) -> Result<motif::bvh::Bvh, Failure> {
         eprintln!("{}:{}: warning: {}", path.display(), warning.line, warning.message);
     }
     Ok(bvh)
+}
+
+/// The target length from `--frames` or `--ratio` (exactly one is given).
+pub fn target_frames(source: usize, frames: Option<usize>, ratio: Option<f64>) -> Result<usize, Failure> {
+    match (frames, ratio) {
+        (Some(frames), _) => Ok(frames),
+        (None, Some(ratio)) if ratio.is_finite() && ratio > 0.0 => Ok((source as f64 * ratio).round() as usize),
+        (None, Some(ratio)) => Err(Failure(format!("--ratio must be a positive number, got {ratio}"))),
+        (None, None) => Err(Failure("give --frames N or --ratio R".into())),
+    }
 }

@@ -1,0 +1,61 @@
+//! Wall time of every length-changing method and of the metrics on 1000-frame clips (native).
+//!
+//! `cargo bench --bench methods`. Two clips from `../shared/bvh`: the CMU 131_03 capture (31
+//! joints, 120 fps, first 1000 frames: matching runs at 30 fps on 250 frames) and the first 1000
+//! frames of CMU 01_01 relabelled as 30 fps, so matching works on all 1000 frames (the browser
+//! target: ≤ 1 s).
+
+use motif::methods::{Method, run};
+use motif::metrics::evaluate;
+use motif::motion::Motion;
+use std::time::Instant;
+
+fn clip(file: &str, frames: usize, fps: Option<f64>) -> Option<Motion> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh/").to_string() + file;
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        println!("skipped {file}: {path} is absent");
+        return None;
+    };
+    let mut motion = Motion::from_bvh(&motif::bvh::read(&text).expect("shared BVH files parse"));
+    let joints = motion.skeleton.len();
+    // CMU 01_01 starts with a T-pose reference frame: not part of the motion.
+    let skip = usize::from(file.starts_with("cmu_01_01"));
+    motion.rotations = motion.rotations[skip * joints..(skip + frames) * joints].to_vec();
+    motion.translations = motion.translations[skip * joints..(skip + frames) * joints].to_vec();
+    if let Some(fps) = fps {
+        motion.frame_time = 1.0 / fps;
+    }
+    Some(motion)
+}
+
+/// Best of `repeats` runs, in milliseconds (the machine is shared: the minimum is the signal).
+fn best_ms<T>(repeats: usize, mut work: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut last = None;
+    for _ in 0..repeats {
+        let start = Instant::now();
+        let out = work();
+        best = best.min(start.elapsed().as_secs_f64() * 1e3);
+        last = Some(out);
+    }
+    (best, last.unwrap())
+}
+
+fn main() {
+    let clips = [
+        ("cmu_131_03 (1000 frames, 120 fps)", clip("cmu_131_03_3dsmax_friendly.bvh", 1000, None)),
+        ("cmu_01_01 (1000 frames as 30 fps)", clip("cmu_01_01_fairmotion.bvh", 1000, Some(30.0))),
+    ];
+    println!("| clip | method | 0.5× (ms) | 2× (ms) | metrics of the 2× result (ms) |");
+    println!("|---|---|---:|---:|---:|");
+    for (name, motion) in clips {
+        let Some(motion) = motion else { continue };
+        let n = motion.frames();
+        for method in Method::ALL {
+            let (short, _) = best_ms(3, || run(method, &motion, n / 2, 1));
+            let (long, result) = best_ms(3, || run(method, &motion, 2 * n, 1));
+            let (metrics, _) = best_ms(3, || evaluate(&motion, &result));
+            println!("| {name} | {} | {short:.1} | {long:.1} | {metrics:.1} |", method.name());
+        }
+    }
+}

@@ -1,0 +1,126 @@
+//! Physical plausibility metrics on world joint positions (`frames × joints`, Y up).
+//!
+//! All are plain means, in the clip's own units per second; `Metrics` divides by skeleton height.
+
+use glam::Vec3;
+
+/// Mean speed of every joint over every frame step, units per second.
+pub fn mean_joint_speed(positions: &[Vec3], joints: usize, frame_time: f64) -> f64 {
+    let frames = positions.len() / joints.max(1);
+    if frames < 2 {
+        return 0.0;
+    }
+    let total: f64 = positions
+        .chunks_exact(joints)
+        .zip(positions.chunks_exact(joints).skip(1))
+        .flat_map(|(a, b)| a.iter().zip(b).map(|(p, q)| (*q - *p).length() as f64))
+        .sum();
+    total / ((frames - 1) * joints) as f64 / frame_time
+}
+
+/// Mean magnitude of the third finite difference (jerk) over all joints, units per second³.
+pub fn mean_jerk(positions: &[Vec3], joints: usize, frame_time: f64) -> f64 {
+    let frames = positions.len() / joints.max(1);
+    if frames < 4 {
+        return 0.0;
+    }
+    let at = |t: usize, j: usize| positions[t * joints + j];
+    let mut total = 0.0f64;
+    for t in 3..frames {
+        for j in 0..joints {
+            let jerk = at(t, j) - 3.0 * at(t - 1, j) + 3.0 * at(t - 2, j) - at(t - 3, j);
+            total += jerk.length() as f64;
+        }
+    }
+    total / ((frames - 3) * joints) as f64 / frame_time.powi(3)
+}
+
+/// Diagonal of the horizontal (x/z) bounding box of one joint's path.
+pub fn horizontal_extent(positions: &[Vec3], joints: usize, joint: usize) -> f64 {
+    let mut path = positions.iter().skip(joint).step_by(joints.max(1));
+    let Some(first) = path.next() else { return 0.0 };
+    let (mut lo, mut hi) = (*first, *first);
+    for p in path {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let span = hi - lo;
+    (span.x as f64).hypot(span.z as f64)
+}
+
+/// A foot is planted while it is within `tolerance` of its ground height; ground heights are
+/// given per foot (the lowest height that foot reaches in the original clip).
+pub struct Ground<'a> {
+    pub feet: &'a [usize],
+    pub heights: &'a [f32],
+    pub tolerance: f32,
+}
+
+/// Lowest height each foot reaches: the ground the original stands on.
+pub fn ground_heights(positions: &[Vec3], joints: usize, feet: &[usize]) -> Vec<f32> {
+    feet.iter()
+        .map(|&f| positions.iter().skip(f).step_by(joints.max(1)).map(|p| p.y).fold(f32::INFINITY, f32::min))
+        .collect()
+}
+
+/// Mean horizontal speed of feet over the frame steps where they stay planted, units per second
+/// (0 when no foot is ever planted).
+pub fn foot_skating(positions: &[Vec3], joints: usize, frame_time: f64, ground: &Ground) -> f64 {
+    let frames = positions.len() / joints.max(1);
+    let (mut total, mut steps) = (0.0f64, 0usize);
+    for (&foot, &floor) in ground.feet.iter().zip(ground.heights) {
+        let planted = |p: Vec3| p.y <= floor + ground.tolerance;
+        for t in 1..frames {
+            let (a, b) = (positions[(t - 1) * joints + foot], positions[t * joints + foot]);
+            if planted(a) && planted(b) {
+                total += ((b.x - a.x) as f64).hypot((b.z - a.z) as f64);
+                steps += 1;
+            }
+        }
+    }
+    if steps == 0 { 0.0 } else { total / steps as f64 / frame_time }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two feet stepping in place; `slide` moves the planted foot forward while it is down.
+    fn stepping(frames: usize, slide: f32) -> Vec<Vec3> {
+        (0..frames)
+            .flat_map(|t| {
+                let phase = (t as f32 / 20.0 * std::f32::consts::TAU).sin();
+                let (left_up, right_up) = (phase.max(0.0) * 0.1, (-phase).max(0.0) * 0.1);
+                let left = Vec3::new(0.2 + if left_up == 0.0 { slide * t as f32 } else { 0.0 }, left_up, 0.0);
+                [Vec3::new(0.0, 1.0, 0.0), left, Vec3::new(-0.2, right_up, 0.0)]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn sliding_planted_foot_skates_and_clean_steps_do_not() {
+        let feet = [1, 2];
+        let clean = stepping(200, 0.0);
+        let heights = ground_heights(&clean, 3, &feet);
+        let ground = Ground { feet: &feet, heights: &heights, tolerance: 0.01 };
+        assert!(foot_skating(&clean, 3, 1.0 / 30.0, &ground) < 1e-9);
+        let sliding = stepping(200, 0.01);
+        let skate = foot_skating(&sliding, 3, 1.0 / 30.0, &ground);
+        assert!(skate > 0.05, "{skate}");
+    }
+
+    #[test]
+    fn speed_halves_when_the_same_path_takes_twice_the_frames() {
+        let path = |n: usize| (0..n).map(|t| Vec3::new((t as f32 / (n - 1) as f32 * 3.0).sin(), 0.0, 0.0)).collect::<Vec<_>>();
+        let ratio = mean_joint_speed(&path(401), 1, 0.01) / mean_joint_speed(&path(201), 1, 0.01);
+        assert!((ratio - 0.5).abs() < 0.01, "{ratio}");
+    }
+
+    #[test]
+    fn jerk_is_zero_on_constant_acceleration_and_extent_measures_the_box() {
+        let path: Vec<Vec3> = (0..50).map(|t| Vec3::new((t * t) as f32, 0.0, 2.0 * t as f32)).collect();
+        assert!(mean_jerk(&path, 1, 0.1) < 1e-3);
+        let extent = horizontal_extent(&path, 1, 0);
+        assert!((extent - (49.0f64 * 49.0).hypot(98.0)).abs() < 1e-3);
+    }
+}
