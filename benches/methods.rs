@@ -5,7 +5,9 @@
 //! frames of CMU 01_01 relabelled as 30 fps, so matching works on all 1000 frames (the browser
 //! target: ≤ 1 s).
 
+use burn::tensor::{Device, Tensor, TensorData};
 use motif::methods::{Method, run};
+use motif::metrics::cost::dot_products;
 use motif::metrics::evaluate;
 use motif::motion::Motion;
 use std::time::Instant;
@@ -41,7 +43,30 @@ fn best_ms<T>(repeats: usize, mut work: impl FnMut() -> T) -> (f64, T) {
     (best, last.unwrap())
 }
 
+/// Motion matching's inner product at its largest level (2000 synthesis × 1000 example frames):
+/// plain Rust against burn's flex backend, with the 32 projected dimensions matching uses and with
+/// the ≈190 raw feature channels of a 31-joint clip.
+fn kernels() {
+    println!("| a·bᵀ, 2000 × 1000 frames | plain Rust (ms) | burn flex matmul + read (ms) |");
+    println!("|---|---:|---:|");
+    let device = Device::flex();
+    for dims in [32, 190] {
+        let (n, m) = (2000, 1000);
+        let fill = |len: usize, k: usize| (0..len).map(|i| ((i * k) % 101) as f32 * 0.01).collect::<Vec<f32>>();
+        let (a, b) = (fill(n * dims, 7), fill(m * dims, 13));
+        let (plain, _) = best_ms(3, || dot_products(&a, &b, dims));
+        let (burn, _) = best_ms(3, || {
+            let x = Tensor::<2>::from_data(TensorData::new(a.clone(), [n, dims]), &device);
+            let y = Tensor::<2>::from_data(TensorData::new(b.clone(), [m, dims]), &device);
+            x.matmul(y.transpose()).into_data()
+        });
+        println!("| {dims} dims | {plain:.1} | {burn:.1} |");
+    }
+    println!();
+}
+
 fn main() {
+    kernels();
     let clips = [
         ("cmu_131_03 (1000 frames, 120 fps)", clip("cmu_131_03_3dsmax_friendly.bvh", 1000, None)),
         ("cmu_01_01 (1000 frames as 30 fps)", clip("cmu_01_01_fairmotion.bvh", 1000, Some(30.0))),

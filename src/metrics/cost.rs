@@ -5,7 +5,7 @@
 //! frame costs, instead of O(N·M·w·C).
 
 /// Squared Euclidean distance, with eight independent accumulators so it vectorises.
-pub(crate) fn squared_distance(a: &[f32], b: &[f32]) -> f32 {
+pub fn squared_distance(a: &[f32], b: &[f32]) -> f32 {
     debug_assert_eq!(a.len(), b.len());
     let mut lanes = [0.0f32; 8];
     let (a8, b8) = (a.chunks_exact(8), b.chunks_exact(8));
@@ -24,7 +24,7 @@ pub(crate) fn squared_distance(a: &[f32], b: &[f32]) -> f32 {
 /// contiguous memory, several times faster than differences), then every entry small enough for
 /// that form's rounding to matter is recomputed from the differences, so identical frames give
 /// exactly 0.
-pub(crate) fn squared_distances(a: &[f32], b: &[f32], channels: usize) -> Vec<f32> {
+pub fn squared_distances(a: &[f32], b: &[f32], channels: usize) -> Vec<f32> {
     let m = b.len() / channels.max(1);
     let norms = |x: &[f32]| x.chunks_exact(channels).map(|r| r.iter().map(|v| v * v).sum::<f32>()).collect::<Vec<_>>();
     let (na, nb) = (norms(a), norms(b));
@@ -42,7 +42,7 @@ pub(crate) fn squared_distances(a: &[f32], b: &[f32], channels: usize) -> Vec<f3
 
 /// `a · bᵀ` for row-major `a` (n × channels) and `b` (m × channels), as n × m. Four rows of `a`
 /// at a time run along one channel of `bᵀ`, so each loaded value of `b` serves four products.
-pub(crate) fn dot_products(a: &[f32], b: &[f32], channels: usize) -> Vec<f32> {
+pub fn dot_products(a: &[f32], b: &[f32], channels: usize) -> Vec<f32> {
     let (n, m) = (a.len() / channels.max(1), b.len() / channels.max(1));
     let mut bt = vec![0.0f32; channels * m];
     for (j, row) in b.chunks_exact(channels).enumerate() {
@@ -83,7 +83,7 @@ pub(crate) fn dot_products(a: &[f32], b: &[f32], channels: usize) -> Vec<f32> {
 /// Window sums along the diagonals of the `rows × cols` matrix `cost`:
 /// `out[i·(cols−w+1) + j] = Σ_{t<w} cost[(i+t)·cols + j+t]`, for `rows−w+1 × cols−w+1` windows.
 /// Accumulates in f64 so that long diagonals do not drift (exact zeros stay zero).
-pub(crate) fn window_sums(cost: &[f32], rows: usize, cols: usize, w: usize) -> Vec<f32> {
+pub fn window_sums(cost: &[f32], rows: usize, cols: usize, w: usize) -> Vec<f32> {
     if w == 0 || rows < w || cols < w {
         return Vec::new();
     }

@@ -6,7 +6,7 @@
 //! compare with its paper. The physical metrics use world positions at the clip's own rate and
 //! are divided by the skeleton height, so they read the same for centimetres or metres.
 
-pub(crate) mod cost;
+pub mod cost;
 pub mod kinematic;
 pub mod patch;
 

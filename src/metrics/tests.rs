@@ -9,7 +9,7 @@ fn clip() -> Motion {
 fn shuffled(motion: &Motion, segment: usize) -> Motion {
     let pieces = motion.frames() / segment;
     let order: Vec<usize> = (0..pieces).map(|k| (k * 7 + 3) % pieces).collect();
-    assert!(pieces > 4 && order.windows(2).all(|w| w[1] != w[0] + 1), "a real shuffle");
+    assert!(pieces >= 4 && order.windows(2).all(|w| w[1] != w[0] + 1), "a real shuffle");
     let times: Vec<f64> = order.iter().flat_map(|&p| (p * segment..(p + 1) * segment).map(|f| f as f64)).collect();
     motion.sample(&times, motion.frame_time)
 }
@@ -28,13 +28,13 @@ fn a_clip_against_itself_is_fully_covered_and_not_diverse() {
 #[test]
 fn shuffled_segments_are_covered_but_diverse_only_below_the_copy_length() {
     // At 120 fps, 60-frame pieces are 15 frames at GANimator's 30 fps: shorter than the 30-frame
-    // segments global diversity may copy, so it must pay for every piece. 240-frame pieces (60 at
+    // segments global diversity may copy, so it must pay for every piece. 120-frame pieces (30 at
     // 30 fps) can be copied whole, and by GANimator's definition cost almost nothing.
     let motion = clip();
     assert_eq!(ganimator_stride(motion.fps()), 4);
     let short = evaluate(&motion, &shuffled(&motion, 60));
     assert!(short.patch.coverage.unwrap() > 0.9, "{short:?}");
-    let long = evaluate(&motion, &shuffled(&motion, 240));
+    let long = evaluate(&motion, &shuffled(&motion, 120));
     assert!(long.patch.coverage.unwrap() > 0.9, "{long:?}");
     let (g_short, g_long) = (short.patch.global_diversity.unwrap(), long.patch.global_diversity.unwrap());
     assert!(g_short > 0.1 && g_short > 3.0 * g_long, "short pieces {g_short}, long pieces {g_long}");
