@@ -6,3 +6,4 @@ pub mod bvh;
 pub mod motion;
 pub mod methods;
 pub mod metrics;
+pub mod rng;
