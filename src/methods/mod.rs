@@ -85,7 +85,7 @@ fn rest_pose(motion: &Motion, frames: usize) -> Motion {
 }
 
 /// Frames at fractional source times for methods that cut the clip: poses are interpolated, but
-/// the root's horizontal position is integrated from the source's per-frame motion, so a cut (a
+/// the root's position on the floor is integrated from the source's per-frame motion, so a cut (a
 /// step of more than one source frame) does not make the character jump.
 fn sample_with_cuts(motion: &Motion, times: &[f64]) -> Motion {
     let mut out = motion.sample(times, motion.frame_time);
@@ -96,15 +96,16 @@ fn sample_with_cuts(motion: &Motion, times: &[f64]) -> Motion {
         let j = (i + 1).min(last);
         motion.translations[i * joints].lerp(motion.translations[j * joints], (t - i as f64) as f32)
     };
+    let up = motion.up_axis();
     let mut position = out.translations.first().copied().unwrap_or_default();
     for k in 1..times.len() {
         let (t, before) = (times[k], times[k - 1]);
         // Across a cut, step the way the source steps into this frame.
         let from = if (t - before).abs() <= 1.0 + 1e-9 { before } else { (t - 1.0).max(0.0) };
-        let step = root_at(t) - root_at(from);
-        position += glam::Vec3::new(step.x, 0.0, step.z);
-        out.translations[k * joints].x = position.x;
-        out.translations[k * joints].z = position.z;
+        position += root_at(t) - root_at(from);
+        // Height stays the pose's own; only the floor position is integrated.
+        position[up] = out.translations[k * joints][up];
+        out.translations[k * joints] = position;
     }
     out
 }

@@ -17,14 +17,13 @@ pub fn seam_carve(motion: &Motion, frames: usize) -> Motion {
 /// Per frame: every joint's world position relative to the root's ground point, so a pose change
 /// counts in space and steady travel alone does not.
 fn pose_descriptor(motion: &Motion) -> (Vec<f32>, usize) {
-    let joints = motion.skeleton.len();
+    let (joints, up) = (motion.skeleton.len(), motion.up_axis());
     let positions = motion.world_positions();
     let mut out = Vec::with_capacity(positions.len() * 3);
     for frame in positions.chunks_exact(joints) {
-        let root = frame[0];
-        for p in frame {
-            out.extend([p.x - root.x, p.y, p.z - root.z]);
-        }
+        let mut ground = frame[0];
+        ground[up] = 0.0;
+        out.extend(frame.iter().flat_map(|&p| (p - ground).to_array()));
     }
     (out, joints * 3)
 }

@@ -1,4 +1,5 @@
-//! Physical plausibility metrics on world joint positions (`frames × joints`, Y up).
+//! Physical plausibility metrics on world joint positions (`frames × joints`; `up` is the world
+//! axis the character stands along, the other two span the floor).
 //!
 //! All are plain means, in the clip's own units per second; `Metrics` divides by skeleton height.
 
@@ -35,8 +36,15 @@ pub fn mean_jerk(positions: &[Vec3], joints: usize, frame_time: f64) -> f64 {
     total / ((frames - 3) * joints) as f64 / frame_time.powi(3)
 }
 
-/// Diagonal of the horizontal (x/z) bounding box of one joint's path.
-pub fn horizontal_extent(positions: &[Vec3], joints: usize, joint: usize) -> f64 {
+/// Length of `v` along the floor.
+pub fn horizontal_length(v: Vec3, up: usize) -> f64 {
+    let mut flat = v;
+    flat[up] = 0.0;
+    flat.length() as f64
+}
+
+/// Diagonal of the floor-plane bounding box of one joint's path.
+pub fn horizontal_extent(positions: &[Vec3], joints: usize, joint: usize, up: usize) -> f64 {
     let mut path = positions.iter().skip(joint).step_by(joints.max(1));
     let Some(first) = path.next() else { return 0.0 };
     let (mut lo, mut hi) = (*first, *first);
@@ -44,22 +52,22 @@ pub fn horizontal_extent(positions: &[Vec3], joints: usize, joint: usize) -> f64
         lo = lo.min(*p);
         hi = hi.max(*p);
     }
-    let span = hi - lo;
-    (span.x as f64).hypot(span.z as f64)
+    horizontal_length(hi - lo, up)
 }
 
 /// A foot is planted while it is within `tolerance` of its ground height; ground heights are
 /// given per foot (the lowest height that foot reaches in the original clip).
 pub struct Ground<'a> {
+    pub up: usize,
     pub feet: &'a [usize],
     pub heights: &'a [f32],
     pub tolerance: f32,
 }
 
 /// Lowest height each foot reaches: the ground the original stands on.
-pub fn ground_heights(positions: &[Vec3], joints: usize, feet: &[usize]) -> Vec<f32> {
+pub fn ground_heights(positions: &[Vec3], joints: usize, feet: &[usize], up: usize) -> Vec<f32> {
     feet.iter()
-        .map(|&f| positions.iter().skip(f).step_by(joints.max(1)).map(|p| p.y).fold(f32::INFINITY, f32::min))
+        .map(|&f| positions.iter().skip(f).step_by(joints.max(1)).map(|p| p[up]).fold(f32::INFINITY, f32::min))
         .collect()
 }
 
@@ -69,11 +77,11 @@ pub fn foot_skating(positions: &[Vec3], joints: usize, frame_time: f64, ground: 
     let frames = positions.len() / joints.max(1);
     let (mut total, mut steps) = (0.0f64, 0usize);
     for (&foot, &floor) in ground.feet.iter().zip(ground.heights) {
-        let planted = |p: Vec3| p.y <= floor + ground.tolerance;
+        let planted = |p: Vec3| p[ground.up] <= floor + ground.tolerance;
         for t in 1..frames {
             let (a, b) = (positions[(t - 1) * joints + foot], positions[t * joints + foot]);
             if planted(a) && planted(b) {
-                total += ((b.x - a.x) as f64).hypot((b.z - a.z) as f64);
+                total += horizontal_length(b - a, ground.up);
                 steps += 1;
             }
         }
@@ -101,8 +109,8 @@ mod tests {
     fn sliding_planted_foot_skates_and_clean_steps_do_not() {
         let feet = [1, 2];
         let clean = stepping(200, 0.0);
-        let heights = ground_heights(&clean, 3, &feet);
-        let ground = Ground { feet: &feet, heights: &heights, tolerance: 0.01 };
+        let heights = ground_heights(&clean, 3, &feet, 1);
+        let ground = Ground { up: 1, feet: &feet, heights: &heights, tolerance: 0.01 };
         assert!(foot_skating(&clean, 3, 1.0 / 30.0, &ground) < 1e-9);
         let sliding = stepping(200, 0.01);
         let skate = foot_skating(&sliding, 3, 1.0 / 30.0, &ground);
@@ -120,7 +128,9 @@ mod tests {
     fn jerk_is_zero_on_constant_acceleration_and_extent_measures_the_box() {
         let path: Vec<Vec3> = (0..50).map(|t| Vec3::new((t * t) as f32, 0.0, 2.0 * t as f32)).collect();
         assert!(mean_jerk(&path, 1, 0.1) < 1e-3);
-        let extent = horizontal_extent(&path, 1, 0);
+        let extent = horizontal_extent(&path, 1, 0, 1);
         assert!((extent - (49.0f64 * 49.0).hypot(98.0)).abs() < 1e-3);
+        // Z up: the floor is x/y, and this path runs straight up.
+        assert!((horizontal_extent(&path, 1, 0, 2) - 49.0 * 49.0).abs() < 1e-3);
     }
 }

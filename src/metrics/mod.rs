@@ -94,10 +94,11 @@ pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
     let (b, _) = patch_features(&work_result, &feet);
     let joints = original.skeleton.len();
     let (p, q) = (original.world_positions(), result.world_positions());
-    let heights = kinematic::ground_heights(&p, joints, &feet);
-    let ground = kinematic::Ground { feet: &feet, heights: &heights, tolerance: PLANT_TOLERANCE * height as f32 };
+    let up = original.up_axis();
+    let heights = kinematic::ground_heights(&p, joints, &feet, up);
+    let ground = kinematic::Ground { up, feet: &feet, heights: &heights, tolerance: PLANT_TOLERANCE * height as f32 };
     let speed = kinematic::mean_joint_speed(&p, joints, original.frame_time);
-    let extent = |positions| kinematic::horizontal_extent(positions, joints, 0).max(MIN_ROOT_EXTENT * height);
+    let extent = |positions| kinematic::horizontal_extent(positions, joints, 0, up).max(MIN_ROOT_EXTENT * height);
     Metrics {
         patch: patch_scores(&a, &b, channels),
         foot_skating: kinematic::foot_skating(&q, joints, result.frame_time, &ground) / height,

@@ -33,8 +33,9 @@ impl Motion {
         self.sample(&times, frame_time)
     }
 
-    /// Frames at fractional source indices, each in `0..=frames-1`.
-    fn sample(&self, times: &[f64], frame_time: f64) -> Motion {
+    /// Frames at fractional source indices, each in `0..=frames-1`, played at `frame_time`
+    /// (the length-changing methods build on this).
+    pub fn sample(&self, times: &[f64], frame_time: f64) -> Motion {
         let n = self.skeleton.len();
         let last = self.frames().saturating_sub(1);
         let mut rotations = Vec::with_capacity(times.len() * n);
