@@ -67,3 +67,39 @@ fn inspect_reads_every_shared_file() {
         assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
     }
 }
+
+/// TINY's skeleton with `frames` frames of a swinging foot.
+fn swinging(frames: usize) -> String {
+    let header = TINY.split("Frames:").next().unwrap();
+    let rows: String = (0..frames)
+        .map(|f| format!("{} 5 0 {} 0 0 {} 0 0\n", f as f32 * 0.1, (f as f32 * 0.3).sin() * 20.0, (f as f32 * 0.2).cos() * 30.0))
+        .collect();
+    format!("{header}Frames: {frames}\nFrame Time: 0.0333333\n{rows}")
+}
+
+#[test]
+fn eval_and_compare_print_the_metrics() {
+    let path = scratch("swing.bvh");
+    std::fs::write(&path, swinging(90)).unwrap();
+    let file = path.to_str().unwrap();
+    let out = motif(&["eval", file, file]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.lines().next().unwrap().contains("100.0%"), "a clip covers itself: {text}");
+    assert_eq!(text.lines().count(), motif::metrics::Metrics::COLUMNS.len());
+
+    let out = motif(&["compare", file, "--ratio", "1.5", "--seed", "3"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8(out.stdout).unwrap();
+    for method in motif::methods::Method::ALL {
+        assert!(table.contains(&format!("| {} |", method.label())), "{} missing:\n{table}", method.label());
+    }
+    assert!(table.contains("→ 135 frames"), "{table}");
+
+    let other = scratch("other.bvh");
+    std::fs::write(&other, swinging(40).replace("LeftFoot", "RightFoot")).unwrap();
+    let out = motif(&["eval", file, other.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8(out.stderr).unwrap().contains("joint names differ"));
+    assert!(!motif(&["compare", file]).status.success(), "a length is required");
+}
