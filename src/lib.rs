@@ -4,4 +4,6 @@
 
 pub mod bvh;
 pub mod motion;
+pub mod methods;
+pub mod metrics;
 pub mod rng;
