@@ -116,22 +116,12 @@ pub fn feet_by_name(skeleton: &Skeleton) -> Vec<usize> {
     feet
 }
 
-/// Feet by shape, in the rest pose along [`Skeleton::up_axis`] or, when the rest pose does not
-/// stand (see [`Skeleton::rest_pose_stands`]), in the motion's first frame along
-/// [`Motion::up_axis`]: the leaves whose lowest point (the joint or its end site) lies within 10%
-/// of the skeleton height of the lowest point of all. They are grouped by leg (their nearest
-/// ancestor more than 25% of the height up), and each leg gives its lowest leaf and that leaf's
-/// parent when the parent lies within 15% too (toe and ankle). The root is never a foot.
-pub fn feet_by_topology(motion: &Motion) -> Vec<usize> {
-    let skeleton = &motion.skeleton;
-    let (positions, end_sites, up) = if skeleton.rest_pose_stands() || motion.frames() == 0 {
-        let rest = skeleton.rest_positions();
-        let ends = skeleton.joints.iter().zip(&rest).map(|(j, at)| j.end_site.map(|e| *at + e)).collect();
-        (rest, ends, skeleton.up_axis())
-    } else {
-        let first = motion.slice(0..1);
-        (first.world_positions(), first.world_end_sites(), motion.up_axis())
-    };
+/// Feet by shape in one pose (`positions` and `end_sites` per joint) standing along axis `up`:
+/// the leaves whose lowest point (the joint or its end site) lies within 10% of the skeleton
+/// height of the lowest point of all. They are grouped by leg (their nearest ancestor more than
+/// 25% of the height up), and each leg gives its lowest leaf and that leaf's parent when the
+/// parent lies within 15% too (toe and ankle). The root is never a foot.
+fn feet_by_topology(skeleton: &Skeleton, positions: &[Vec3], end_sites: &[Option<Vec3>], up: usize) -> Vec<usize> {
     let children = skeleton.children();
     let lowest = |j: usize| end_sites[j].map_or(positions[j][up], |e: Vec3| positions[j][up].min(e[up]));
     let Some(ground) = (0..skeleton.len()).map(lowest).min_by(f32::total_cmp) else {
@@ -163,10 +153,33 @@ pub fn feet_by_topology(motion: &Motion) -> Vec<usize> {
     feet
 }
 
-/// Feet by name, or by topology when no name matches.
-pub fn find_feet(motion: &Motion) -> Vec<usize> {
-    let by_name = feet_by_name(&motion.skeleton);
-    if by_name.is_empty() { feet_by_topology(motion) } else { by_name }
+fn rest_pose(skeleton: &Skeleton) -> (Vec<Vec3>, Vec<Option<Vec3>>) {
+    let rest = skeleton.rest_positions();
+    let ends = skeleton.joints.iter().zip(&rest).map(|(j, at)| j.end_site.map(|e| *at + e)).collect();
+    (rest, ends)
+}
+
+/// Feet by name, or by topology in the rest pose (along [`Skeleton::up_axis`]) when no name
+/// matches. Prefer [`find_feet_in`] when there is a motion.
+pub fn find_feet(skeleton: &Skeleton) -> Vec<usize> {
+    let by_name = feet_by_name(skeleton);
+    if !by_name.is_empty() {
+        return by_name;
+    }
+    let (positions, ends) = rest_pose(skeleton);
+    feet_by_topology(skeleton, &positions, &ends, skeleton.up_axis())
+}
+
+/// Feet by name, or by topology when no name matches: in the rest pose, or — when the rest pose
+/// does not stand (see [`Skeleton::rest_pose_stands`]) — in the motion's first frame along
+/// [`Motion::up_axis`].
+pub fn find_feet_in(motion: &Motion) -> Vec<usize> {
+    let skeleton = &motion.skeleton;
+    if skeleton.rest_pose_stands() || motion.frames() == 0 || !feet_by_name(skeleton).is_empty() {
+        return find_feet(skeleton);
+    }
+    let first = motion.slice(0..1);
+    feet_by_topology(skeleton, &first.world_positions(), &first.world_end_sites(), motion.up_axis())
 }
 
 /// Speed of each foot in units per second, row-major `frames × feet`: central differences inside
@@ -264,14 +277,15 @@ mod tests {
     fn feet_by_name_and_by_topology() {
         let named = biped(["UpLeg", "Leg", "Foot", "ToeBase"]);
         assert_eq!(feet_by_name(&named), vec![4, 5, 8, 9]);
-        assert_eq!(find_feet(&still(named.clone())), vec![4, 5, 8, 9]);
+        assert_eq!(find_feet(&named), vec![4, 5, 8, 9]);
         // Anonymous names: the lowest leaves (toes) and their parents (ankles) are found.
         let mut anonymous = named.clone();
         for (n, joint) in anonymous.joints.iter_mut().enumerate() {
             joint.name = format!("j{n}");
         }
         assert!(feet_by_name(&anonymous).is_empty());
-        assert_eq!(find_feet(&still(anonymous.clone())), vec![4, 5, 8, 9]);
+        assert_eq!(find_feet(&anonymous), vec![4, 5, 8, 9]);
+        assert_eq!(find_feet_in(&still(anonymous.clone())), vec![4, 5, 8, 9]);
         // A rest pose with every bone along +X says nothing: the first frame stands the rig up.
         let mut flat = anonymous.clone();
         for joint in &mut flat.joints[1..] {
@@ -281,7 +295,7 @@ mod tests {
         // (Rotations would do it in a real file; local translations are simpler here.)
         let mut standing = still(flat);
         standing.translations = anonymous.joints.iter().map(|j| j.offset).collect();
-        assert_eq!(find_feet(&standing), vec![4, 5, 8, 9]);
+        assert_eq!(find_feet_in(&standing), vec![4, 5, 8, 9]);
     }
 
     #[test]

@@ -36,7 +36,7 @@
 //! running sum of the displacements before the current frame, with the height as is.
 //! [`Features::foot_positions`] is the reference result.
 
-use super::contacts::{contact_labels, find_feet};
+use super::contacts::{contact_labels, find_feet_in};
 use super::rotation::{angle_between, quat_from_6d, quat_to_6d};
 use super::{Motion, Skeleton};
 use glam::{Quat, Vec3};
@@ -182,7 +182,7 @@ impl Features {
         let excluded = joint_indices(skeleton, &options.exclude)?;
         let feet = match &options.feet {
             Some(names) => joint_indices(skeleton, names)?,
-            None => find_feet(motion),
+            None => find_feet_in(motion),
         };
         let still = static_joints(motion, options.static_epsilon);
         let reach = options.static_epsilon * skeleton.height();

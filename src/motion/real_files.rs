@@ -1,6 +1,6 @@
 //! Tests on the real BVH files in `../shared/bvh` (skipped, saying so, when the folder is absent).
 
-use super::contacts::{feet_by_name, find_feet};
+use super::contacts::{feet_by_name, find_feet, find_feet_in};
 use super::features::{FeatureOptions, Features};
 use super::rotation::angle_between;
 use super::Motion;
@@ -141,11 +141,12 @@ fn feet_found_by_name_on_every_file() {
         let mut want = want.to_vec();
         want.sort_by_key(|n| skeleton.find(n).unwrap());
         assert_eq!(feet, want, "{name}");
-        assert_eq!(find_feet(&motion), feet_by_name(skeleton));
+        assert_eq!(find_feet(skeleton), feet_by_name(skeleton));
+        assert_eq!(find_feet_in(&motion), feet_by_name(skeleton));
         // The topology fallback finds leg ends too (the lowest leaves of the rest pose).
         let mut anonymous = motion.clone();
         anonymous.skeleton.joints.iter_mut().enumerate().for_each(|(n, j)| j.name = format!("j{n}"));
-        let fallback = find_feet(&anonymous);
+        let fallback = find_feet_in(&anonymous);
         let found: Vec<&str> = fallback.iter().map(|&j| skeleton.joints[j].name.as_str()).collect();
         println!("{name}: feet {feet:?}; by topology {found:?}");
         // Two legs, each giving a toe and perhaps the ankle above it, all on the named feet.
