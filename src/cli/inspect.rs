@@ -3,7 +3,7 @@
 use super::{Failure, read_bvh};
 use motif::bvh::Channel;
 use motif::motion::Motion;
-use motif::motion::contacts::find_feet;
+use motif::motion::contacts::find_feet_in;
 use motif::motion::features::{FeatureOptions, static_joints};
 use std::path::PathBuf;
 
@@ -38,7 +38,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     println!("fps:        {:.3} (frame time {})", motion.fps(), bvh.frame_time);
     println!("duration:   {:.3} s", motion.duration());
     println!("height:     {:.3} units", skeleton.height());
-    println!("feet:       {}", names(&mut find_feet(skeleton).into_iter()));
+    println!("feet:       {}", names(&mut find_feet_in(&motion).into_iter()));
     let statics = static_joints(&motion, FeatureOptions::default().static_epsilon);
     let count = statics.iter().filter(|&&s| s).count();
     println!("static:     {count} joints: {}", names(&mut (0..statics.len()).filter(|&j| statics[j])));
