@@ -5,4 +5,6 @@
 pub mod bvh;
 pub mod demo;
 pub mod motion;
+pub mod methods;
+pub mod metrics;
 pub mod rng;
