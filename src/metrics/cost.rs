@@ -40,44 +40,56 @@ pub fn squared_distances(a: &[f32], b: &[f32], channels: usize) -> Vec<f32> {
     out
 }
 
-/// `a · bᵀ` for row-major `a` (n × channels) and `b` (m × channels), as n × m. Four rows of `a`
-/// at a time run along one channel of `bᵀ`, so each loaded value of `b` serves four products.
+/// `a · bᵀ` for row-major `a` (n × channels) and `b` (m × channels), as n × m. A register-tiled
+/// kernel: `b` is packed into panels of 8 frames, channel-major, and each 4 × 8 block of the
+/// result is summed in registers over all channels (4 multiply-adds per 8 loaded values).
 pub fn dot_products(a: &[f32], b: &[f32], channels: usize) -> Vec<f32> {
+    const W: usize = 8;
     let (n, m) = (a.len() / channels.max(1), b.len() / channels.max(1));
-    let mut bt = vec![0.0f32; channels * m];
+    let panels = m.div_ceil(W);
+    let mut packed = vec![0.0f32; panels * channels * W];
     for (j, row) in b.chunks_exact(channels).enumerate() {
+        let panel = &mut packed[(j / W) * channels * W..];
         for (c, &v) in row.iter().enumerate() {
-            bt[c * m + j] = v;
+            panel[c * W + j % W] = v;
         }
     }
     let mut out = vec![0.0f32; n * m];
-    for (block, rows) in out.chunks_mut(4 * m.max(1)).zip(a.chunks(4 * channels)) {
-        if rows.len() == 4 * channels {
-            let (o0, rest) = block.split_at_mut(m);
-            let (o1, rest) = rest.split_at_mut(m);
-            let (o2, o3) = rest.split_at_mut(m);
-            for (c, col) in bt.chunks_exact(m).enumerate() {
-                let x = [rows[c], rows[channels + c], rows[2 * channels + c], rows[3 * channels + c]];
-                let (o0, o1, o2, o3) = (&mut o0[..m], &mut o1[..m], &mut o2[..m], &mut o3[..m]);
-                for j in 0..m {
-                    let e = col[j];
-                    o0[j] += x[0] * e;
-                    o1[j] += x[1] * e;
-                    o2[j] += x[2] * e;
-                    o3[j] += x[3] * e;
-                }
-            }
-        } else {
-            for (o, row) in block.chunks_exact_mut(m).zip(rows.chunks_exact(channels)) {
-                for (col, &x) in bt.chunks_exact(m).zip(row) {
-                    for (d, &e) in o.iter_mut().zip(col) {
-                        *d += x * e;
-                    }
-                }
-            }
+    let mut store = |i: usize, p: usize, acc: &[[f32; W]]| {
+        let width = W.min(m - p * W);
+        for (r, sums) in acc.iter().enumerate() {
+            out[(i + r) * m + p * W..][..width].copy_from_slice(&sums[..width]);
+        }
+    };
+    let blocks = n / 4;
+    for block in 0..blocks {
+        let rows = &a[block * 4 * channels..(block + 1) * 4 * channels];
+        for (p, panel) in packed.chunks_exact(channels * W).enumerate() {
+            store(block * 4, p, &tile::<4, W>(rows, panel, channels));
+        }
+    }
+    for i in blocks * 4..n {
+        let row = &a[i * channels..(i + 1) * channels];
+        for (p, panel) in packed.chunks_exact(channels * W).enumerate() {
+            store(i, p, &tile::<1, W>(row, panel, channels));
         }
     }
     out
+}
+
+/// `R` rows of `a` against one packed panel of `W` frames of `b`.
+#[inline(always)]
+fn tile<const R: usize, const W: usize>(rows: &[f32], panel: &[f32], channels: usize) -> [[f32; W]; R] {
+    let mut acc = [[0.0f32; W]; R];
+    for (c, column) in panel.chunks_exact(W).enumerate().take(channels) {
+        for (r, sums) in acc.iter_mut().enumerate() {
+            let x = rows[r * channels + c];
+            for (s, &y) in sums.iter_mut().zip(column) {
+                *s += x * y;
+            }
+        }
+    }
+    acc
 }
 
 /// Window sums along the diagonals of the `rows × cols` matrix `cost`:
@@ -138,7 +150,8 @@ mod tests {
     fn distance_matrix_agrees_with_differences_and_keeps_exact_zeros() {
         let channels = 13;
         let data = |n: usize, k: usize| (0..n * channels).map(|i| ((i * k) % 17) as f32 * 0.1 + 3.0).collect::<Vec<_>>();
-        // 9 rows: two blocks of four and a remainder row; b repeats a's rows 2..8.
+        // 9 rows: two blocks of four and a remainder row; b (9 rows: a panel of 8 and one more)
+        // repeats a's rows 2..8.
         let a = data(9, 7);
         let b = [&a[2 * channels..8 * channels], &data(3, 5)].concat();
         let matrix = squared_distances(&a, &b, channels);
