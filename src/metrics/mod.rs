@@ -12,7 +12,7 @@ pub mod patch;
 
 pub use patch::{PatchScores, patch_scores};
 
-use crate::motion::contacts::{contact_labels, find_feet};
+use crate::motion::contacts::{contact_labels, find_feet_in};
 use crate::motion::features::FeatureOptions;
 use crate::motion::rotation::quat_to_6d;
 use crate::motion::Motion;
@@ -87,7 +87,7 @@ impl Metrics {
 
 /// Scores `result` against `original` (same skeleton).
 pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
-    let feet = find_feet(&original.skeleton);
+    let feet = find_feet_in(original);
     let height = original.skeleton.height() as f64;
     let (work_original, work_result) = (at_working_rate(original), at_working_rate(result));
     let (a, channels) = patch_features(&work_original, &feet);
