@@ -10,7 +10,7 @@ export PATH="$PWD/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 
 # Same page, wasm-opt skipped: it takes minutes and the tests do not need a smaller file.
 sed 's/data-wasm-opt="[^"]*"/data-wasm-opt="0"/' index.html > index.test.html
-trunk build --release index.test.html
+trunk build --release=true index.test.html
 cargo build --release --locked --bin motif
 
 ls -l dist/*.wasm | awk '{ printf "wasm size (no wasm-opt): %.1f MB\n", $5 / 1e6 }'

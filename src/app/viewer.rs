@@ -378,7 +378,7 @@ impl Viewer {
 
     fn draw_grid(&self, view: &View, theme: &Theme, ratio: f64) {
         let c = &self.context;
-        let cells = 12;
+        let cells = 8;
         let (cx, cz) = ((self.camera.target.x / self.cell).round(), (self.camera.target.z / self.cell).round());
         let half = cells as f32 * self.cell;
         c.set_stroke_style_str(theme.grid);

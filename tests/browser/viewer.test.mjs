@@ -48,3 +48,21 @@ test('a ?clip= link to a host without CORS explains the failure', async () => {
   assert.match(await page.textContent('#error'), new RegExp(url.replace(/[.]/g, '[.]')));
   await screenshot(page, 'cors-error');
 });
+
+test('compare runs every method at the target length and exports CSV', async () => {
+  const page = await openPage(browser, srv.app + '/');
+  await page.selectOption('#length-unit', 'frames');
+  await page.fill('#length-value', '300');
+  await page.click('#compare');
+  await page.waitForSelector('#compare-table', { timeout: 120_000 });
+  const rows = await page.$$eval('#compare-table tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent));
+  assert.equal(rows.length, 4, `one row per method: ${rows}`);
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+  assert.equal(csv.suggestedFilename(), 'demo-300f-compare.csv');
+  const text = await (await csv.createReadStream()).toArray().then((chunks) => Buffer.concat(chunks).toString());
+  const lines = text.trim().split('\n');
+  assert.match(lines[0], /^method,frames,wall_ms,coverage,/);
+  assert.equal(lines.length, 5);
+  assert.ok(lines.slice(1).every((l) => l.split(',')[1] === '300'));
+  await screenshot(page, 'compare');
+});
