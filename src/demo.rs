@@ -12,7 +12,7 @@
 //! each boundary.
 
 use crate::bvh::{Bvh, Channel, Joint};
-use crate::motion::{Motion, Skeleton};
+use crate::motion::{Motion, Skeleton, forward_kinematics};
 use crate::rng::Rng;
 use glam::{Mat3, Quat, Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
@@ -134,13 +134,13 @@ pub fn generate(options: &Options) -> Result<Dance, String> {
     let mut rotations = Vec::with_capacity(frames * joints);
     let mut translations = Vec::with_capacity(frames * joints);
     let mut planted = Vec::with_capacity(frames);
-    let mut rig = Rig::new(&skeleton);
+    let mut pose = Frame::new(&skeleton);
     for frame in 0..frames {
         let t = (frame as f64 / FPS) as f32;
         let targets = [feet[0].at(t), feet[1].at(t)];
-        pose_frame(&mut rig, &schedule, &targets, t);
-        rotations.extend_from_slice(&rig.local);
-        translations.extend_from_slice(&rig.translation);
+        pose_frame(&mut pose, &schedule, &targets, t);
+        rotations.extend_from_slice(&pose.local);
+        translations.extend_from_slice(&pose.translation);
         planted.push([targets[0].swing.is_none(), targets[1].swing.is_none()]);
     }
 
@@ -786,21 +786,20 @@ fn weight(schedule: &[Scheduled], i: usize, t: f32) -> f32 {
 // ---------------------------------------------------------------------------------------------
 // Posing one frame
 
-/// One frame under construction: joints are posed parent first, so each joint's world
-/// transform is known when its children are solved.
-struct Rig<'a> {
-    joints: &'a [Joint],
+/// One frame's local transforms, and the world transforms of its partly posed state.
+struct Frame<'a> {
+    skeleton: &'a Skeleton,
     local: Vec<Quat>,
     translation: Vec<Vec3>,
     world_rotation: Vec<Quat>,
     world_position: Vec<Vec3>,
 }
 
-impl<'a> Rig<'a> {
+impl<'a> Frame<'a> {
     fn new(skeleton: &'a Skeleton) -> Self {
         let n = skeleton.joints.len();
-        Rig {
-            joints: &skeleton.joints,
+        Frame {
+            skeleton,
             local: vec![Quat::IDENTITY; n],
             translation: skeleton.joints.iter().map(|j| j.offset).collect(),
             world_rotation: vec![Quat::IDENTITY; n],
@@ -808,31 +807,36 @@ impl<'a> Rig<'a> {
         }
     }
 
-    /// World position of joint `j` (needs only its parent to be posed).
-    fn position(&self, j: usize) -> Vec3 {
-        match self.joints[j].parent {
-            Some(p) => self.world_position[p] + self.world_rotation[p] * self.translation[j],
-            None => self.translation[j],
-        }
-    }
-
-    fn parent_rotation(&self, j: usize) -> Quat {
-        self.joints[j].parent.map_or(Quat::IDENTITY, |p| self.world_rotation[p])
-    }
-
-    fn set_local(&mut self, j: usize, local: Quat) {
-        self.local[j] = local;
-        self.world_rotation[j] = (self.parent_rotation(j) * local).normalize();
-        self.world_position[j] = self.position(j);
-    }
-
-    fn set_world(&mut self, j: usize, world: Quat) {
-        self.set_local(j, (self.parent_rotation(j).inverse() * world).normalize());
+    fn forward_kinematics(&mut self) {
+        let Frame { skeleton, local, translation, world_rotation, world_position } = self;
+        forward_kinematics(skeleton, local, translation, world_rotation, world_position);
     }
 
     /// Length of the bone that ends at joint `child`.
     fn bone(&self, child: usize) -> f32 {
         self.translation[child].length()
+    }
+
+    /// The rest hinge of a limb whose upper bone ends at `lower`: the bone's rest direction
+    /// crossed with the side the middle joint bends towards.
+    fn rest_hinge(&self, lower: usize, rest_pole: Vec3) -> Vec3 {
+        self.translation[lower].normalize().cross(rest_pole).normalize()
+    }
+
+    /// Poses a two-bone limb from its root joint's world position (posed parents, limb not yet)
+    /// so the middle joint and the end land where `two_bone` says. Returns the lower bone's
+    /// world rotation.
+    fn solve_limb(&mut self, [upper, lower, end]: [usize; 3], target: Vec3, pole: Vec3, rest_pole: Vec3) -> Quat {
+        let root = self.world_position[upper];
+        let (mid, tip, hinge) = two_bone(root, target, self.bone(lower), self.bone(end), pole);
+        let rest_hinge = self.rest_hinge(lower, rest_pole);
+        let rest = |child: usize| self.translation[child].normalize();
+        let upper_world = aim(rest(lower), rest_hinge, (mid - root).normalize(), hinge);
+        let lower_world = aim(rest(end), rest_hinge, (tip - mid).normalize(), hinge);
+        let parent = self.skeleton.joints[upper].parent.map_or(Quat::IDENTITY, |p| self.world_rotation[p]);
+        self.local[upper] = (parent.inverse() * upper_world).normalize();
+        self.local[lower] = (upper_world.inverse() * lower_world).normalize();
+        lower_world
     }
 }
 
@@ -855,28 +859,14 @@ fn two_bone(root: Vec3, target: Vec3, a: f32, b: f32, pole: Vec3) -> (Vec3, Vec3
     (root + u * x + v * r, root + u * d, u.cross(v))
 }
 
-/// Poses a two-bone limb: `upper` and `lower` get world rotations that put the middle joint
-/// and the end where `two_bone` says. Each bone's rest direction is its child's offset; the
-/// rest hinge is that direction crossed with `rest_pole`.
-fn solve_limb(rig: &mut Rig, [upper, lower, end]: [usize; 3], target: Vec3, pole: Vec3, rest_pole: Vec3) {
-    let root = rig.position(upper);
-    let (a, b) = (rig.bone(lower), rig.bone(end));
-    let (mid, tip, hinge) = two_bone(root, target, a, b, pole);
-    let rest_upper = rig.translation[lower].normalize();
-    let rest_lower = rig.translation[end].normalize();
-    let rest_hinge = rest_upper.cross(rest_pole).normalize();
-    rig.set_world(upper, aim(rest_upper, rest_hinge, (mid - root).normalize(), hinge));
-    rig.set_world(lower, aim(rest_lower, rest_hinge, (tip - mid).normalize(), hinge));
-}
-
 /// Local rotation from pitch (x), yaw (y) and roll (z) in the Pose convention.
 fn turn(angles: Vec3) -> Quat {
     Quat::from_rotation_y(angles.y) * Quat::from_rotation_x(angles.x) * Quat::from_rotation_z(angles.z)
 }
 
-fn pose_frame(rig: &mut Rig, schedule: &[Scheduled], feet: &[FootTarget; 2], t: f32) {
+fn pose_frame(frame: &mut Frame, schedule: &[Scheduled], feet: &[FootTarget; 2], t: f32) {
     let current = schedule.partition_point(|m| m.start <= t).saturating_sub(1);
-    let facing = schedule[current].facing(t);
+    let facing = Quat::from_rotation_y(schedule[current].facing(t));
     let mut pose = Pose::zero();
     for i in current.saturating_sub(1)..(current + 2).min(schedule.len()) {
         let w = weight(schedule, i, t);
@@ -884,68 +874,62 @@ fn pose_frame(rig: &mut Rig, schedule: &[Scheduled], feet: &[FootTarget; 2], t: 
             pose.add_weighted(&schedule[i].pose(t), w);
         }
     }
-    let facing_rot = Quat::from_rotation_y(facing);
 
     // Pelvis: over the feet (a swinging foot pulls less), offset by the pose, lowered where
     // needed so both feet stay in reach.
     let total: f32 = feet.iter().map(|f| f.weight).sum();
     let over: Vec3 = feet.iter().map(|f| f.ankle * f.weight).sum::<Vec3>() / total;
-    let hips_rot = facing_rot * turn(pose.hips);
-    let mut pelvis = Vec3::new(over.x, STAND_Y, over.z) + facing_rot * pose.pelvis;
+    let hips = facing * turn(pose.hips);
+    let mut pelvis = Vec3::new(over.x, STAND_Y, over.z) + facing * pose.pelvis;
     for (side, foot) in feet.iter().enumerate() {
         let [upper, lower, end] = LEG[side];
-        let socket = hips_rot * (rig.translation[upper] + rig.translation[upper - 1]);
-        let reach = REACH * (rig.bone(lower) + rig.bone(end));
+        // Hip joints have no offset and never turn: the socket is the up-leg's offset.
+        let socket = hips * (frame.translation[upper] + frame.translation[upper - 1]);
+        let reach = REACH * (frame.bone(lower) + frame.bone(end));
         let across = Vec2::new(foot.ankle.x - pelvis.x - socket.x, foot.ankle.z - pelvis.z - socket.z).length();
         let highest = foot.ankle.y + (reach * reach - (across * across).min(reach * reach)).sqrt() - socket.y;
         pelvis.y = smooth_min(pelvis.y, highest, REACH_BLEND);
     }
-    rig.translation[HIPS] = pelvis;
-    rig.set_local(HIPS, hips_rot);
-    // Static joints (hip joints, toes, neck, fingers) stay at identity.
-    for j in 1..rig.joints.len() {
-        rig.set_local(j, Quat::IDENTITY);
-    }
 
-    // Legs: knees point between the pelvis' and the foot's heading.
-    let hips_forward = hips_rot * Vec3::Z;
+    // Everything the limbs hang from, then one FK pass for where they hang. Joints not set
+    // here (hip joints, neck, toes, fingers) stay at identity.
+    frame.local.fill(Quat::IDENTITY);
+    frame.translation[HIPS] = pelvis;
+    frame.local[HIPS] = hips;
+    // The spine's bend is shared out so the back curves.
+    for (k, share) in SPINE_SHARE.iter().enumerate() {
+        frame.local[LOWER_BACK + k] = turn(pose.spine * *share);
+    }
+    frame.local[NECK1] = turn(pose.head * 0.4);
+    frame.local[HEAD] = turn(pose.head * 0.6);
+    // The clavicles shrug as the hands rise.
+    for side in 0..2 {
+        let shrug = 0.12 * smoothstep((pose.hands[side].y + 10.0) / 50.0);
+        frame.local[ARM[side][0]] = Quat::from_rotation_z(SIDE[side] * shrug);
+    }
+    frame.forward_kinematics();
+
+    // Legs: knees point between the pelvis' and the foot's heading; the foot takes the
+    // planned heading and pitch.
+    let hips_forward = hips * Vec3::Z;
     for (side, foot) in feet.iter().enumerate() {
         let heading = Vec3::new(foot.yaw.sin(), 0.0, foot.yaw.cos());
         let knee = (hips_forward + heading).try_normalize().unwrap_or(heading);
-        solve_limb(rig, LEG[side], foot.ankle, knee, Vec3::Z);
-        let foot_rot = Quat::from_rotation_y(foot.yaw) * Quat::from_rotation_x(foot.pitch);
-        rig.set_world(LEG[side][2], foot_rot);
-        // Toes stay at identity: re-pose them under the new foot.
-        rig.set_local(LEG[side][2] + 1, Quat::IDENTITY);
+        let shin = frame.solve_limb(LEG[side], foot.ankle, knee, Vec3::Z);
+        let sole = Quat::from_rotation_y(foot.yaw) * Quat::from_rotation_x(foot.pitch);
+        frame.local[LEG[side][2]] = (shin.inverse() * sole).normalize();
     }
 
-    // Spine and head: the bend is shared out so the back curves.
-    for (k, share) in SPINE_SHARE.iter().enumerate() {
-        rig.set_local(LOWER_BACK + k, turn(pose.spine * *share));
-    }
-    for j in SPINE1 + 1..NECK1 {
-        rig.set_local(j, Quat::IDENTITY);
-    }
-    rig.set_local(NECK1, turn(pose.head * 0.4));
-    rig.set_local(HEAD, turn(pose.head * 0.6));
-
-    // Arms: the clavicle shrugs as the hand rises; IK from the shoulder to the wrist target.
-    let chest = rig.world_rotation[SPINE1];
+    // Arms: IK from the shoulder to the wrist target, both given in the chest's frame.
+    // Elbows bend about the rest Z axis, the first of the ZYX channels, so no bend reaches
+    // the Euler singularity of the middle one (Y at ±90°).
+    let chest = frame.world_rotation[SPINE1];
+    let rest_pole = Vec3::NEG_Y;
     for side in 0..2 {
-        let [clavicle, arm, fore, hand] = ARM[side];
-        let target = pose.hands[side];
-        let shrug = 0.12 * smoothstep((target.y + 10.0) / 50.0);
-        rig.set_local(clavicle, Quat::from_rotation_z(SIDE[side] * shrug));
-        let wrist = rig.position(arm) + chest * target;
-        // Elbows bend about the rest Z axis, the first of the ZYX channels, so no bend
-        // reaches the Euler singularity of the middle one (Y at ±90°).
-        let rest_pole = Vec3::NEG_Y;
-        solve_limb(rig, [arm, fore, hand], wrist, chest * pose.elbows[side], rest_pole);
-        let rest_hinge = rig.translation[fore].normalize().cross(rest_pole).normalize();
-        rig.set_local(hand, Quat::from_axis_angle(rest_hinge, pose.wrists[side]));
-        for j in hand + 1..hand + 4 {
-            rig.set_local(j, Quat::IDENTITY);
-        }
+        let [_, arm, fore, hand] = ARM[side];
+        let wrist = frame.world_position[arm] + chest * pose.hands[side];
+        frame.solve_limb([arm, fore, hand], wrist, chest * pose.elbows[side], rest_pole);
+        frame.local[hand] = Quat::from_axis_angle(frame.rest_hinge(fore, rest_pole), pose.wrists[side]);
     }
 }
 
@@ -990,6 +974,30 @@ mod tests {
             b.joints.iter().map(|j| (j.name.clone(), j.parent, j.channels.clone(), j.end_site.is_some())).collect()
         };
         assert_eq!(shape(back), shape(&cmu));
+    }
+
+    #[test]
+    fn joint_indices_name_the_joints_they_pose() {
+        let skeleton = skeleton();
+        let name = |j: usize| skeleton.joints[j].name.as_str();
+        assert_eq!([HIPS, LOWER_BACK, SPINE1, NECK1, HEAD].map(name), ["Hips", "LowerBack", "Spine1", "Neck1", "Head"]);
+        for (side, word) in ["Left", "Right"].into_iter().enumerate() {
+            assert_eq!(LEG[side].map(name), ["UpLeg", "Leg", "Foot"].map(|p| format!("{word}{p}")));
+            assert_eq!(name(LEG[side][2] + 1), format!("{word}ToeBase"));
+            assert_eq!(ARM[side].map(name), ["Shoulder", "Arm", "ForeArm", "Hand"].map(|p| format!("{word}{p}")));
+        }
+    }
+
+    #[test]
+    fn committed_clip_is_the_default_dance() {
+        let (_, back, _) = default_dance();
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/www/demo.bvh");
+        let committed = bvh::read(&std::fs::read_to_string(path).unwrap()).unwrap();
+        assert_eq!(committed.joints, back.joints);
+        assert_eq!(committed.values.len(), back.values.len(), "regenerate it: motif demo -o www/demo.bvh");
+        for (a, b) in committed.values.iter().zip(&back.values) {
+            assert!((a - b).abs() <= 2e-4 * b.abs().max(1.0), "{a} vs {b}: regenerate it: motif demo -o www/demo.bvh");
+        }
     }
 
     #[test]
