@@ -46,20 +46,17 @@ impl Source {
 
 pub struct Clip {
     pub source: Source,
+    /// The file as read, sent as is to the engine worker.
+    pub text: String,
     pub bvh: Bvh,
     pub motion: Motion,
 }
 
 impl Clip {
     /// Parses `text`; the error names the source and the reader's line (and column).
-    pub fn parse(source: Source, text: &str) -> Result<Clip, String> {
-        match bvh::read(text) {
-            Ok(bvh) => Ok(Clip { source, motion: Motion::from_bvh(&bvh), bvh }),
-            Err(error) => {
-                let column = error.column.map(|c| format!(", column {c}")).unwrap_or_default();
-                Err(format!("{}: line {}{column}: {}", source.describe(), error.line, error.message))
-            }
-        }
+    pub fn parse(source: Source, text: String) -> Result<Clip, String> {
+        let bvh = read(&text).map_err(|e| format!("{}: {e}", source.describe()))?;
+        Ok(Clip { source, motion: Motion::from_bvh(&bvh), bvh, text })
     }
 
     pub fn fps(&self) -> f64 {
@@ -90,4 +87,12 @@ impl Clip {
 
 fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
+}
+
+/// Reads BVH text; the error gives the reader's line (and column) and message.
+pub fn read(text: &str) -> Result<Bvh, String> {
+    bvh::read(text).map_err(|error| {
+        let column = error.column.map(|c| format!(", column {c}")).unwrap_or_default();
+        format!("line {}{column}: {}", error.line, error.message)
+    })
 }

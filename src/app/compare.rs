@@ -12,7 +12,7 @@ pub struct Row {
     pub name: String,
     pub motion: Motion,
     pub metrics: Metrics,
-    /// Wall time of the method itself.
+    /// Wall time of the method itself (the GAN's is its generation time, training excluded).
     pub millis: f64,
 }
 
@@ -22,7 +22,7 @@ pub struct Outcome {
 }
 
 /// Runs every method, yielding to the browser between them so the page repaints its progress.
-pub async fn run(original: &Motion, frames: usize, seed: u64) -> Outcome {
+pub async fn run(original: &Motion, frames: usize, seed: u64, gan: Option<(Motion, f64)>) -> Outcome {
     let mut rows = Vec::new();
     for method in Method::ALL {
         dom::yield_now().await;
@@ -32,6 +32,15 @@ pub async fn run(original: &Motion, frames: usize, seed: u64) -> Outcome {
         rows.push(Row {
             label: method.label().into(),
             name: method.name().into(),
+            metrics: metrics::evaluate(original, &motion),
+            motion,
+            millis,
+        });
+    }
+    if let Some((motion, millis)) = gan {
+        rows.push(Row {
+            label: "Pyramid GAN (Motif)".into(),
+            name: "gan".into(),
             metrics: metrics::evaluate(original, &motion),
             motion,
             millis,
@@ -68,7 +77,8 @@ pub fn panel(app: &App, ctx: &Context<App>) -> Html {
         return html! {
             <section id="compare-panel" aria-label="Compare methods">
                 <h2>{"Compare methods"}</h2>
-                <p class="muted">{"Every method at the target length, side by side, with quality metrics."}</p>
+                <p class="muted">{"Every method at the target length, side by side, with quality metrics. \
+                    The GAN joins once it is trained and has generated that length."}</p>
                 <button id="compare" onclick={link.callback(|_| Msg::Compare)} disabled={comparing}>
                     { if comparing { "Running the methods …" } else { "Compare" } }
                 </button>
@@ -89,7 +99,7 @@ pub fn panel(app: &App, ctx: &Context<App>) -> Html {
                     <thead>
                         <tr>
                             <th>{"method"}</th>
-                            <th title="wall time of the method">{"ms"}</th>
+                            <th title="wall time of the method (the GAN: generation only)">{"ms"}</th>
                             { for Metrics::COLUMNS.iter().map(|c| html! { <th title={c.reading}>{c.label}</th> }) }
                         </tr>
                     </thead>

@@ -12,15 +12,30 @@ pub fn document() -> web_sys::Document {
     window().document().expect("a window has a document")
 }
 
-/// Milliseconds since page load (`std::time::Instant` does not exist on wasm32).
-pub fn now_ms() -> f64 {
-    window().performance().map(|p| p.now()).unwrap_or(0.0)
+/// A property of the global object (the window, or the worker's scope).
+fn global(name: &str) -> JsValue {
+    js_sys::Reflect::get(&js_sys::global(), &name.into()).unwrap_or(JsValue::UNDEFINED)
 }
 
-/// Gives the event loop a turn (rendering, input) before the caller continues.
+/// Milliseconds since the page or worker started (`std::time::Instant` does not exist on wasm32).
+/// Works in the window and in the engine worker alike.
+pub fn now_ms() -> f64 {
+    let performance = global("performance");
+    js_sys::Reflect::get(&performance, &"now".into())
+        .ok()
+        .and_then(|now| now.dyn_into::<js_sys::Function>().ok())
+        .and_then(|now| now.call0(&performance).ok())
+        .and_then(|t| t.as_f64())
+        .unwrap_or(0.0)
+}
+
+/// Gives the event loop a turn (rendering, input, messages) before the caller continues; in the
+/// window and in the worker.
 pub async fn yield_now() {
     let promise = Promise::new(&mut |resolve, _| {
-        let _ = window().set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 0);
+        if let Ok(set_timeout) = global("setTimeout").dyn_into::<js_sys::Function>() {
+            let _ = set_timeout.call2(&JsValue::UNDEFINED, &resolve, &0.into());
+        }
     });
     let _ = JsFuture::from(promise).await;
 }
@@ -37,6 +52,12 @@ pub fn js_error(value: &JsValue) -> String {
 pub async fn file_text(file: &web_sys::File) -> Result<String, String> {
     let text = JsFuture::from(file.text()).await.map_err(|e| js_error(&e))?;
     text.as_string().ok_or_else(|| "the file is not text".to_string())
+}
+
+/// The bytes of a user-picked file (model files).
+pub async fn file_bytes(file: &web_sys::File) -> Result<Vec<u8>, String> {
+    let buffer = JsFuture::from(file.array_buffer()).await.map_err(|e| js_error(&e))?;
+    Ok(Uint8Array::new(&buffer).to_vec())
 }
 
 /// Offers `bytes` as a file download named `name`.
@@ -89,4 +110,13 @@ pub fn query_param(name: &str) -> Option<String> {
 /// Whether the system asks for a dark colour scheme.
 pub fn prefers_dark() -> bool {
     window().match_media("(prefers-color-scheme: dark)").ok().flatten().is_some_and(|query| query.matches())
+}
+
+/// 2D context options for a canvas drawn in software on the page's own thread: an accelerated
+/// canvas waits on the GPU process, which WebGPU training keeps busy (with a software adapter,
+/// for whole frames). Stick figures are cheap to draw on the CPU.
+pub fn software_canvas() -> JsValue {
+    let options = js_sys::Object::new();
+    let _ = js_sys::Reflect::set(&options, &"willReadFrequently".into(), &true.into());
+    options.into()
 }

@@ -1,19 +1,29 @@
-//! The web app (wasm32 only): load a clip, watch it, resize it with every method, compare them.
+//! The web app (wasm32 only): load a clip, watch it, train on it, resize it, download and share,
+//! and compare every method.
 //!
-//! One yew component owns the state (`App`); the canvas viewer runs its own animation loop and is
-//! told what to show. Engines are reached through their public functions: nothing here touches
-//! tensors.
+//! The page runs one yew component (`App`) and the canvas viewer's animation loop. Everything that
+//! touches the GAN runs in a worker started from the same wasm (`worker`), reached by messages
+//! (`client`, `protocol`), so training never blocks the page. Nothing here touches tensors.
 
+mod client;
 mod clip;
 mod compare;
+mod compute;
 mod dom;
+mod engine;
 mod length;
 mod panels;
+mod plot;
+mod protocol;
+mod share;
 mod stage;
+mod train;
 mod viewer;
+mod worker;
 
 use clip::{Clip, Source};
 use length::{Target, Unit};
+use protocol::{Reply, Request};
 use std::cell::RefCell;
 use std::rc::Rc;
 use viewer::{Layout, Track, Viewer};
@@ -21,10 +31,14 @@ use wasm_bindgen::JsCast;
 use web_sys::{HtmlInputElement, KeyboardEvent};
 use yew::prelude::*;
 
-/// Mounts the app on the page's body.
+/// Starts the UI on a page, or the engine in the worker the page starts.
 pub fn start() {
     std::panic::set_hook(Box::new(|info| web_sys::console::error_1(&info.to_string().into())));
-    yew::Renderer::<App>::new().render();
+    if web_sys::window().is_some() {
+        yew::Renderer::<App>::new().render();
+    } else {
+        worker::start();
+    }
 }
 
 pub enum Msg {
@@ -35,9 +49,40 @@ pub enum Msg {
     Player(stage::Action),
     Unit(Unit),
     Length(f64),
+    Preset(String),
+    Train,
+    Cancel,
+    Engine(Reply),
+    Seed(u64),
+    Structure(usize),
+    Generate,
+    NewVariation,
+    Download,
+    SaveModel,
+    LoadModel(web_sys::File),
+    ModelFile(String, Result<Vec<u8>, String>),
+    Share,
     Compare,
     Compared(compare::Outcome),
     CloseCompare,
+}
+
+/// The training panel's state (the model itself lives in the worker).
+pub enum Training {
+    Idle,
+    Running { status: Option<engine::Status> },
+    Trained { levels: usize, note: String },
+    Failed(String),
+}
+
+/// A generated clip and how it was made (for the file name and the share link).
+pub struct Resized {
+    pub motion: crate::motion::Motion,
+    /// The BVH text the worker wrote: shown, downloaded and shared as is.
+    pub text: String,
+    pub seed: u64,
+    pub structure: usize,
+    pub millis: f64,
 }
 
 pub struct App {
@@ -47,11 +92,26 @@ pub struct App {
     loading: Option<String>,
     dragging: bool,
     canvas: NodeRef,
+    plot: NodeRef,
     viewer: Option<Rc<RefCell<Viewer>>>,
+    engine: Option<client::Engine>,
+    /// What the worker says about its device, once it has looked.
+    device: Option<String>,
     target: Target,
+    preset: String,
     seed: u64,
+    structure: usize,
+    training: Training,
+    losses: Vec<plot::Point>,
+    result: Option<Resized>,
+    generating: bool,
+    /// Settings changed while generating: generate again when that run ends.
+    generate_again: bool,
+    share_link: Option<String>,
     compare: Option<compare::Outcome>,
     comparing: bool,
+    /// A share link being reproduced: train and generate once the clip and device are ready.
+    pending: Option<share::Link>,
     /// Keeps the page-wide keyboard listener alive.
     _keys: wasm_bindgen::closure::Closure<dyn FnMut(KeyboardEvent)>,
 }
@@ -65,20 +125,42 @@ impl Component for App {
         let keys =
             wasm_bindgen::closure::Closure::<dyn FnMut(KeyboardEvent)>::new(move |e| link.send_message(Msg::Key(e)));
         let _ = dom::document().add_event_listener_with_callback("keydown", keys.as_ref().unchecked_ref());
+        let link = ctx.link().clone();
+        let (engine, engine_error) = match client::Engine::spawn(move |reply| link.send_message(Msg::Engine(reply))) {
+            Ok(engine) => (Some(engine), None),
+            Err(error) => (None, Some(format!("The training engine could not start: {error}"))),
+        };
+
+        let shared = share::Link::from_page();
         let mut app = App {
             clip: None,
-            error: None,
+            error: engine_error,
             loading: None,
             dragging: false,
             canvas: NodeRef::default(),
+            plot: NodeRef::default(),
             viewer: None,
+            engine,
+            device: None,
             target: Target { unit: Unit::Ratio, value: 2.0 },
-            seed: 1,
+            preset: shared.preset.clone().filter(|p| engine::preset_label(p).is_some()).unwrap_or_else(|| "fast".into()),
+            seed: shared.seed.unwrap_or(1),
+            structure: shared.structure.unwrap_or(0),
+            training: Training::Idle,
+            losses: Vec::new(),
+            result: None,
+            generating: false,
+            generate_again: false,
+            share_link: None,
             compare: None,
             comparing: false,
+            pending: None,
             _keys: keys,
         };
-        match dom::query_param("clip").filter(|c| !c.trim().is_empty() && c != "demo") {
+        if let Some(frames) = shared.frames {
+            app.target = Target { unit: Unit::Frames, value: frames as f64 };
+        }
+        match shared.clip.clone().filter(|c| c != "demo") {
             Some(url) => {
                 let source = Source::Url(url.clone());
                 app.loading = Some(format!("Loading {url} …"));
@@ -86,10 +168,19 @@ impl Component for App {
             }
             None => ctx.link().send_message(Msg::Load(Source::Demo, Ok(DEMO.to_string()))),
         }
+        app.pending = shared.wants_result().then_some(shared);
         app
     }
 
     fn rendered(&mut self, _ctx: &Context<Self>, first_render: bool) {
+        if let Some(canvas) = self.plot.cast::<web_sys::HtmlCanvasElement>() {
+            let levels = match &self.training {
+                Training::Running { status: Some(s) } => s.levels,
+                Training::Trained { levels, .. } => *levels,
+                _ => 1,
+            };
+            plot::draw(&canvas, &self.losses, levels);
+        }
         if !first_render {
             return;
         }
@@ -110,15 +201,19 @@ impl Component for App {
         match msg {
             Msg::Load(source, text) => {
                 self.loading = None;
-                match text.and_then(|text| Clip::parse(source, &text)) {
+                match text.and_then(|text| Clip::parse(source, text)) {
                     Ok(clip) => {
                         self.clip = Some(clip);
                         self.error = None;
-                        self.compare = None;
+                        self.reset_results();
                         self.show(true);
+                        self.resume_link();
                     }
                     // The previous clip stays loaded.
-                    Err(error) => self.error = Some(error),
+                    Err(error) => {
+                        self.error = Some(error);
+                        self.pending = None;
+                    }
                 }
                 mark_ready();
             }
@@ -142,6 +237,35 @@ impl Component for App {
             }
             Msg::Length(value) if value.is_finite() => self.target.value = value,
             Msg::Length(_) => return false,
+            Msg::Preset(preset) => self.preset = preset,
+            Msg::Train => self.start_training(),
+            Msg::Cancel => self.send(Request::Cancel),
+            Msg::Engine(reply) => self.engine_reply(reply),
+            Msg::Seed(seed) => self.seed = seed,
+            Msg::Structure(level) => {
+                self.structure = level;
+                self.generate();
+            }
+            Msg::Generate => self.generate(),
+            Msg::NewVariation => {
+                self.seed = next_seed(self.seed);
+                self.generate();
+            }
+            Msg::Download => {
+                if let (Some(result), Some(name)) = (&self.result, self.result_name()) {
+                    self.report(dom::download(&name, "text/plain", result.text.as_bytes()));
+                }
+            }
+            Msg::SaveModel => self.send(Request::SaveModel),
+            Msg::LoadModel(file) => {
+                let name = file.name();
+                ctx.link().send_future(async move { Msg::ModelFile(name, dom::file_bytes(&file).await) });
+            }
+            Msg::ModelFile(name, bytes) => match bytes {
+                Ok(bytes) => self.send(Request::LoadModel { bytes, name }),
+                Err(error) => self.error = Some(format!("{name}: {error}")),
+            },
+            Msg::Share => self.share_link = self.share().map(|link| link.url()),
             Msg::Compare => self.start_compare(ctx),
             Msg::Compared(outcome) => {
                 self.comparing = false;
@@ -186,7 +310,8 @@ impl Component for App {
                     <aside>
                         { panels::status(self) }
                         { panels::clip(self) }
-                        { panels::length(self, ctx) }
+                        { panels::resize(self, ctx) }
+                        { panels::result(self, ctx) }
                         { compare::panel(self, ctx) }
                         { panels::how_it_works() }
                         { panels::shortcuts() }
@@ -198,18 +323,149 @@ impl Component for App {
 }
 
 impl App {
-    /// Puts the clip, and the comparison when there is one, in the viewer.
+    fn send(&self, request: Request) {
+        if let Some(engine) = &self.engine {
+            engine.send(request);
+        }
+    }
+
+    fn report(&mut self, outcome: Result<(), String>) {
+        if let Err(error) = outcome {
+            self.error = Some(error);
+        }
+    }
+
+    fn engine_reply(&mut self, reply: Reply) {
+        match reply {
+            Reply::Device { label } => {
+                self.device = Some(label);
+                self.resume_link();
+            }
+            Reply::Progress(status) => {
+                if let Some(loss) = status.loss {
+                    self.losses.push(loss);
+                }
+                if let Training::Running { status: shown } = &mut self.training {
+                    *shown = Some(status);
+                }
+            }
+            Reply::Trained { levels, note } => {
+                self.structure = self.structure.min(levels.saturating_sub(1));
+                self.training = Training::Trained { levels, note };
+                // The first result comes without asking (and a share link's result, with its seed).
+                self.pending = None;
+                self.generate();
+            }
+            Reply::Generated { bvh, seed, structure, millis } => {
+                self.generating = false;
+                match clip::read(&bvh) {
+                    Ok(parsed) => {
+                        let motion = crate::motion::Motion::from_bvh(&parsed);
+                        self.result = Some(Resized { motion, text: bvh, seed, structure, millis });
+                        self.share_link = None;
+                        self.show(false);
+                    }
+                    Err(error) => self.training = Training::Failed(format!("the engine wrote a bad file: {error}")),
+                }
+                if std::mem::take(&mut self.generate_again) {
+                    self.generate();
+                }
+            }
+            Reply::Model { bytes } => {
+                let name = match &self.clip {
+                    Some(clip) => format!("{}-{}.motif-model", clip.source.stem(), self.preset),
+                    None => "model.motif-model".into(),
+                };
+                self.report(dom::download(&name, "application/octet-stream", &bytes));
+            }
+            Reply::Failed { message } => {
+                self.pending = None;
+                self.generating = false;
+                match self.training {
+                    // A model stays usable after a failed generation or save.
+                    Training::Trained { .. } => self.error = Some(message),
+                    _ => self.training = Training::Failed(message),
+                }
+            }
+        }
+    }
+
+    /// Puts the clip, and the result or the comparison, in the viewer.
     fn show(&mut self, reframe: bool) {
         let (Some(viewer), Some(clip)) = (&self.viewer, &self.clip) else { return };
         let mut tracks = vec![Track::from_motion("original", &clip.motion)];
         if let Some(outcome) = &self.compare {
             tracks.extend(outcome.rows.iter().map(|row| Track::from_motion(&row.label, &row.motion)));
+        } else if let Some(result) = &self.result {
+            tracks.push(Track::from_motion(&format!("result, seed {}", result.seed), &result.motion));
         }
         viewer.borrow_mut().set_tracks(tracks, reframe);
     }
 
+    /// A new clip: what was trained on the old one no longer applies.
+    fn reset_results(&mut self) {
+        if matches!(self.training, Training::Running { .. }) {
+            self.send(Request::Cancel);
+        }
+        self.training = Training::Idle;
+        self.losses.clear();
+        self.result = None;
+        self.compare = None;
+        self.share_link = None;
+    }
+
+    /// Continues a share link once both the clip and the device are ready.
+    fn resume_link(&mut self) {
+        let ready = self.clip.is_some() && self.device.is_some() && matches!(self.training, Training::Idle);
+        if self.pending.is_some() && ready {
+            self.start_training();
+        }
+    }
+
     fn target_frames(&self) -> Option<usize> {
         self.clip.as_ref().map(|clip| self.target.frames(clip.bvh.frames(), clip.fps()))
+    }
+
+    fn start_training(&mut self) {
+        let Some(clip) = &self.clip else { return };
+        if matches!(self.training, Training::Running { .. }) || self.device.is_none() {
+            return;
+        }
+        self.send(Request::Train { bvh: clip.text.clone(), preset: self.preset.clone() });
+        self.training = Training::Running { status: None };
+        self.losses.clear();
+        self.result = None;
+        self.compare = None;
+        self.show(false);
+    }
+
+    fn generate(&mut self) {
+        let (Training::Trained { .. }, Some(frames)) = (&self.training, self.target_frames()) else { return };
+        if self.generating {
+            self.generate_again = true;
+            return;
+        }
+        self.generating = true;
+        self.send(Request::Generate { frames, seed: self.seed, structure: self.structure });
+    }
+
+    /// `<input>-<frames>f-seed<seed>.bvh`.
+    fn result_name(&self) -> Option<String> {
+        let (clip, result) = (self.clip.as_ref()?, self.result.as_ref()?);
+        Some(format!("{}-{}f-seed{}.bvh", clip.source.stem(), result.motion.frames(), result.seed))
+    }
+
+    /// The link that reproduces the current result, when the clip came from a link itself.
+    fn share(&self) -> Option<share::Link> {
+        let clip = self.clip.as_ref()?;
+        let result = self.result.as_ref()?;
+        Some(share::Link {
+            clip: Some(clip.source.share_value()?),
+            frames: Some(result.motion.frames()),
+            seed: Some(result.seed),
+            preset: Some(self.preset.clone()),
+            structure: Some(result.structure),
+        })
     }
 
     fn start_compare(&mut self, ctx: &Context<Self>) {
@@ -218,8 +474,10 @@ impl App {
             return;
         }
         self.comparing = true;
+        // The GAN's row is its current result, when that has the requested length.
+        let gan = self.result.as_ref().filter(|r| r.motion.frames() == frames).map(|r| (r.motion.clone(), r.millis));
         let (motion, seed) = (clip.motion.clone(), self.seed);
-        ctx.link().send_future(async move { Msg::Compared(compare::run(&motion, frames, seed).await) });
+        ctx.link().send_future(async move { Msg::Compared(compare::run(&motion, frames, seed, gan).await) });
     }
 
     fn key(&mut self, ctx: &Context<Self>, event: KeyboardEvent) -> bool {
@@ -237,6 +495,9 @@ impl App {
             "ArrowRight" => Msg::Player(stage::Action::Step(1)),
             "f" => Msg::Player(stage::Action::Reframe),
             "o" => Msg::Player(stage::Action::ToggleLayout),
+            "g" => Msg::Generate,
+            "n" => Msg::NewVariation,
+            "d" => Msg::Download,
             "c" => Msg::Compare,
             _ => return false,
         };
@@ -248,6 +509,11 @@ impl App {
     fn layout(&self) -> Layout {
         self.viewer.as_ref().map(|v| v.borrow().layout).unwrap_or(Layout::SideBySide)
     }
+}
+
+/// A new seed that is easy to read and type (the variation button).
+fn next_seed(seed: u64) -> u64 {
+    seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407) % 100_000
 }
 
 /// Records when the first load has finished and the page answers input (`window.motifReady`, ms

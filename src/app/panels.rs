@@ -2,7 +2,7 @@
 //! yew escapes every string it renders, so file names and messages from files are safe as text.
 
 use super::length::{MAX_RATIO, MIN_RATIO, Target, Unit};
-use super::{App, Msg};
+use super::{App, Msg, Training, engine};
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
 
@@ -32,7 +32,7 @@ pub fn clip(app: &App) -> Html {
     }
 }
 
-pub fn length(app: &App, ctx: &Context<App>) -> Html {
+pub fn resize(app: &App, ctx: &Context<App>) -> Html {
     let Some(clip) = &app.clip else { return html! {} };
     let link = ctx.link();
     let (frames, fps) = (clip.bvh.frames(), clip.fps());
@@ -47,15 +47,19 @@ pub fn length(app: &App, ctx: &Context<App>) -> Html {
         let unit = app.target.unit;
         link.callback(move |e: InputEvent| {
             let ratio = e.target_unchecked_into::<HtmlInputElement>().value_as_number();
-            Msg::Length(Target { unit: Unit::Ratio, value: ratio }.convert(unit, frames, fps).value)
+            let wanted = Target { unit: Unit::Ratio, value: ratio }.convert(unit, frames, fps);
+            Msg::Length(wanted.value)
         })
     };
+    let onpreset =
+        link.callback(|e: Event| Msg::Preset(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()));
+    let running = matches!(app.training, Training::Running { .. });
     let unit_option = |value: &'static str, label: &'static str, unit: Unit| {
         html! { <option {value} selected={app.target.unit == unit}>{label}</option> }
     };
     html! {
-        <section id="length" aria-label="Target length">
-            <h2>{"Target length"}</h2>
+        <section id="resize" aria-label="Resize">
+            <h2>{"Resize"}</h2>
             <div class="row">
                 <label for="length-value">{"Length"}</label>
                 <input type="number" id="length-value" min="0" step="any" value={app.target.value.to_string()} oninput={onvalue}/>
@@ -72,8 +76,133 @@ pub fn length(app: &App, ctx: &Context<App>) -> Html {
             <p class="muted" id="length-result">
                 { format!("→ {target} frames, {:.2} s ({ratio:.2}× the input's {:.2} s)", target as f64 / fps, clip.duration()) }
             </p>
+            <div class="row">
+                <label for="preset">{"Preset"}</label>
+                <select id="preset" onchange={onpreset} disabled={running}>
+                    { for engine::PRESETS.iter().map(|(id, label)| html! {
+                        <option value={*id} selected={app.preset == *id}>{*label}</option>
+                    }) }
+                </select>
+            </div>
+            <p class="muted" id="device">
+                { app.device.clone().unwrap_or_else(|| "Starting the engine, looking for WebGPU …".into()) }
+            </p>
+            <div class="row">
+                <button class="primary" id="train" onclick={link.callback(|_| Msg::Train)}
+                    disabled={running || app.device.is_none()}>{"Train"}</button>
+                if running { <button id="cancel" onclick={link.callback(|_| Msg::Cancel)}>{"Cancel"}</button> }
+                <label class="muted">{"Load model: "}
+                    <input type="file" id="load-model" accept=".motif-model" onchange={link.batch_callback(|e: Event| {
+                        let input: HtmlInputElement = e.target_unchecked_into();
+                        let file = input.files().and_then(|f| f.get(0));
+                        input.set_value("");
+                        file.map(Msg::LoadModel)
+                    })}/>
+                </label>
+            </div>
+            { training(app) }
         </section>
     }
+}
+
+fn training(app: &App) -> Html {
+    let plot = html! { <canvas class="plot" ref={app.plot.clone()} aria-label="Loss per level: reconstruction (blue) and critic (orange), log scale"></canvas> };
+    match &app.training {
+        Training::Idle => html! { <p class="muted" id="train-state" data-state="idle">{"Not trained yet."}</p> },
+        Training::Running { status } => {
+            let text = match status {
+                Some(s) => format!(
+                    "level {} of {}, iteration {} / {}{}",
+                    (s.level + 1).min(s.levels),
+                    s.levels,
+                    s.iteration,
+                    s.iterations,
+                    s.eta_s.map(|eta| format!(", about {} left", duration(eta))).unwrap_or_default()
+                ),
+                None => "starting (building the pyramid, compiling GPU kernels) …".into(),
+            };
+            let fraction = status.as_ref().map(|s| s.fraction).unwrap_or(0.0);
+            html! {
+                <div id="train-state" data-state="running">
+                    <progress id="progress" max="1" value={fraction.to_string()}></progress>
+                    <p id="progress-text">{text}</p>
+                    { plot }
+                </div>
+            }
+        }
+        Training::Trained { levels, note } => html! {
+            <div id="train-state" data-state="trained">
+                <p class="ok">{format!("{note}: {levels} levels.")}</p>
+                { plot }
+            </div>
+        },
+        Training::Failed(error) => {
+            html! { <p class="error" id="train-state" data-state="failed" role="alert">{error}</p> }
+        }
+    }
+}
+
+pub fn result(app: &App, ctx: &Context<App>) -> Html {
+    let Training::Trained { levels, .. } = &app.training else { return html! {} };
+    let link = ctx.link();
+    let onseed = link.batch_callback(|e: InputEvent| {
+        let seed = e.target_unchecked_into::<HtmlInputElement>().value_as_number();
+        (seed.is_finite() && seed >= 0.0).then(|| Msg::Seed(seed as u64))
+    });
+    let onstructure = link
+        .callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
+    let levels = *levels;
+    let share_disabled = app.clip.as_ref().is_none_or(|c| c.source.share_value().is_none()) || app.result.is_none();
+    html! {
+        <section id="result-panel" aria-label="Result">
+            <h2>{"Result"}</h2>
+            <div class="row">
+                <button class="primary" id="generate" onclick={link.callback(|_| Msg::Generate)} disabled={app.generating}
+                    title="Generate at the target length (g)">{"Generate"}</button>
+                <button id="variation" onclick={link.callback(|_| Msg::NewVariation)} disabled={app.generating}
+                    title="Generate with a new seed (n)">{"New variation"}</button>
+                <label for="seed">{"Seed"}</label>
+                <input type="number" id="seed" min="0" step="1" value={app.seed.to_string()} oninput={onseed}/>
+            </div>
+            <div class="row">
+                <label for="structure" title="0: free recombination; higher levels keep more of the original's order">{"Structure"}</label>
+                <input type="range" id="structure" min="0" max={levels.saturating_sub(1).to_string()} step="1"
+                    value={app.structure.to_string()} onchange={onstructure}/>
+                <span class="muted">{ structure_text(app.structure) }</span>
+            </div>
+            if let Some(result) = &app.result {
+                <p class="muted" id="result-info">
+                    { format!("{} frames, {:.2} s, seed {}, made in {:.0} ms.", result.motion.frames(), result.motion.frames() as f64 * result.motion.frame_time, result.seed, result.millis) }
+                </p>
+            }
+            <div class="row">
+                <button id="download" onclick={link.callback(|_| Msg::Download)} disabled={app.result.is_none()}
+                    title="Download the result as BVH (d)">{"Download BVH"}</button>
+                <button id="save-model" onclick={link.callback(|_| Msg::SaveModel)}>{"Save model"}</button>
+                <button id="share" onclick={link.callback(|_| Msg::Share)} disabled={share_disabled}
+                    title={if share_disabled { "Share links need the demo or a ?clip= URL: a dropped file stays on this computer" } else { "A link that reproduces this result" }}>
+                    {"Share link"}
+                </button>
+            </div>
+            if let Some(url) = &app.share_link {
+                <input type="text" id="share-link" readonly={true} value={url.clone()} aria-label="Share link"/>
+            }
+        </section>
+    }
+}
+
+fn structure_text(level: usize) -> String {
+    if level == 0 {
+        "free: new order of moves".into()
+    } else {
+        format!("keep the original's order above level {level}")
+    }
+}
+
+/// Seconds as "12 s" or "3 min 5 s".
+fn duration(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    if s < 60 { format!("{s} s") } else { format!("{} min {} s", s / 60, s % 60) }
 }
 
 pub fn how_it_works() -> Html {
@@ -104,6 +233,9 @@ pub fn shortcuts() -> Html {
         ("← →", "previous / next frame"),
         ("o", "overlay / side by side"),
         ("f, double-click", "frame the skeleton"),
+        ("g", "generate"),
+        ("n", "new variation"),
+        ("d", "download BVH"),
         ("c", "compare the methods"),
         ("drag", "orbit"),
         ("right-drag, shift-drag", "pan"),

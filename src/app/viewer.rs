@@ -128,6 +128,16 @@ impl Camera {
     }
 }
 
+/// Everything a drawn frame depends on besides the tracks (a new set of tracks always redraws).
+#[derive(Clone, Copy, PartialEq)]
+struct Signature {
+    time: f64,
+    camera: [f32; 6],
+    size: (i32, i32, f64),
+    overlay: bool,
+    dark: bool,
+}
+
 enum Drag {
     Orbit { x: f64, y: f64 },
     Pan { x: f64, y: f64 },
@@ -171,6 +181,8 @@ pub struct Viewer {
     last_tick: Option<f64>,
     /// Frame index and play state last written to the readout, to touch the DOM only on change.
     shown: Option<(usize, bool)>,
+    /// What the last drawn frame depended on: an unchanged scene is not drawn again.
+    drawn: Option<Signature>,
     /// Called after every drawn frame, for the transport readout.
     pub on_frame: Option<Box<dyn Fn(&Player, &Track)>>,
 }
@@ -178,7 +190,7 @@ pub struct Viewer {
 impl Viewer {
     pub fn new(canvas: HtmlCanvasElement) -> Result<Viewer, String> {
         let context = canvas
-            .get_context("2d")
+            .get_context_with_context_options("2d", &dom::software_canvas())
             .map_err(|e| dom::js_error(&e))?
             .ok_or("this browser has no 2D canvas")?
             .unchecked_into::<CanvasRenderingContext2d>();
@@ -194,6 +206,7 @@ impl Viewer {
             drag: None,
             last_tick: None,
             shown: None,
+            drawn: None,
             on_frame: None,
         })
     }
@@ -202,6 +215,7 @@ impl Viewer {
     pub fn set_tracks(&mut self, tracks: Vec<Track>, reframe: bool) {
         self.tracks = tracks.into_iter().filter(|t| t.frames() > 0).collect();
         self.shown = None;
+        self.drawn = None;
         if let Some(first) = self.tracks.first() {
             let (lo, hi) = first.bounds();
             self.ground = lo.y;
@@ -304,13 +318,28 @@ impl Viewer {
                 }
             }
         }
-        self.draw();
+        let signature = self.signature();
+        if self.drawn != Some(signature) {
+            self.drawn = Some(signature);
+            self.draw();
+        }
         if let (Some(first), Some(on_frame)) = (self.tracks.first(), &self.on_frame) {
             let shown = (first.frame_at(self.player.time), self.player.playing);
             if self.shown != Some(shown) {
                 self.shown = Some(shown);
                 on_frame(&self.player, first);
             }
+        }
+    }
+
+    fn signature(&self) -> Signature {
+        let c = &self.camera;
+        Signature {
+            time: self.player.time,
+            camera: [c.target.x, c.target.y, c.target.z, c.yaw, c.pitch, c.distance],
+            size: (self.canvas.client_width(), self.canvas.client_height(), dom::window().device_pixel_ratio()),
+            overlay: self.layout == Layout::Overlay,
+            dark: dom::prefers_dark(),
         }
     }
 

@@ -1,0 +1,64 @@
+//! Where training runs: the browser's WebGPU adapter when there is one, else the CPU (burn's flex
+//! backend compiled to wasm). Acquired once per page: wgpu cannot be initialised twice.
+
+use burn::prelude::Device;
+use burn::tensor::wgpu::wgpu;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Clone)]
+pub struct Compute {
+    pub device: Device,
+    /// What the panel says about the device, e.g. "WebGPU: SwiftShader Device".
+    pub label: String,
+    pub gpu: bool,
+    /// Set by wgpu's device-lost callback; training then moves to the CPU.
+    pub lost: Arc<AtomicBool>,
+}
+
+impl Compute {
+    pub fn is_lost(&self) -> bool {
+        self.lost.load(Ordering::Relaxed)
+    }
+
+    pub fn cpu(reason: &str) -> Compute {
+        Compute {
+            device: Device::flex(),
+            label: format!("CPU (burn's flex backend in wasm): {reason}. Training works, only slower."),
+            gpu: false,
+            lost: Arc::default(),
+        }
+    }
+}
+
+/// Finds the WebGPU adapter, or says why the CPU is used.
+pub async fn acquire() -> Compute {
+    if !has_webgpu() {
+        return Compute::cpu("this browser offers no WebGPU");
+    }
+    match Device::wgpu_options().init_with_setup_async().await {
+        Ok((device, setup)) => {
+            let info = setup.adapter.get_info();
+            let name = if info.name.is_empty() { "unnamed adapter".to_string() } else { info.name.clone() };
+            let fallback = if info.device_type == wgpu::DeviceType::Cpu { " (software fallback adapter)" } else { "" };
+            let lost = Arc::<AtomicBool>::default();
+            let flag = lost.clone();
+            // Runs on some later turn of the event loop; the training loop polls the flag.
+            setup.device.set_device_lost_callback(move |_reason, _message| flag.store(true, Ordering::Relaxed));
+            Compute { device, label: format!("WebGPU: {name}{fallback}"), gpu: true, lost }
+        }
+        // wgpu's message lists every backend it tried; the gist is that WebGPU gave no adapter.
+        Err(error) => {
+            web_sys::console::warn_1(&format!("WebGPU: {error}").into());
+            Compute::cpu("WebGPU offers no adapter here")
+        }
+    }
+}
+
+/// `navigator.gpu`, looked up on whatever global this runs in (it runs in the engine worker).
+fn has_webgpu() -> bool {
+    let get = |object: &wasm_bindgen::JsValue, key: &str| js_sys::Reflect::get(object, &key.into()).ok();
+    get(&js_sys::global(), "navigator")
+        .and_then(|navigator| get(&navigator, "gpu"))
+        .is_some_and(|gpu| !gpu.is_undefined() && !gpu.is_null())
+}
