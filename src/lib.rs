@@ -4,3 +4,4 @@
 
 pub mod bvh;
 pub mod motion;
+pub mod gan;

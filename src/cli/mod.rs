@@ -3,6 +3,7 @@
 //! Each subcommand lives in its own file; errors print as one line `FILE:LINE: message`.
 
 mod inspect;
+pub mod resize;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -20,6 +21,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Rewrite a BVH file, optionally at another frame rate.
     Convert(inspect::ConvertArgs),
+    /// Train the GAN on a clip and write it at a new length.
+    Resize(resize::Args),
 }
 
 /// A failure to report as one line and a non-zero exit.
@@ -41,6 +44,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(args),
         Command::Convert(args) => inspect::convert(args),
+        Command::Resize(args) => resize::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,175 @@
+//! `motif resize`: train the pyramid GAN on a clip (or load a trained model) and write the clip
+//! at a new length.
+
+use super::{Failure, read_bvh};
+use clap::{ArgGroup, ValueEnum};
+use motif::gan::clip::{Model, Prepared};
+use motif::gan::generate::GenerateOptions;
+use motif::gan::{Config, Preset, Progress, Trainer};
+use motif::motion::Motion;
+use motif::motion::features::FeatureOptions;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum DeviceArg {
+    /// Pure-Rust CPU backend.
+    Flex,
+    /// GPU through wgpu (Vulkan, Metal or DX12).
+    Wgpu,
+}
+
+#[derive(clap::Args)]
+#[command(group(ArgGroup::new("length").required(true).args(["frames", "seconds", "ratio"])))]
+pub struct Args {
+    /// Input BVH file.
+    pub input: PathBuf,
+    /// Output length in frames (at the input's frame rate).
+    #[arg(long)]
+    pub frames: Option<usize>,
+    /// Output length in seconds.
+    #[arg(long)]
+    pub seconds: Option<f64>,
+    /// Output length as a multiple of the input's (0.25 to 8).
+    #[arg(long)]
+    pub ratio: Option<f64>,
+    #[command(flatten)]
+    pub gan: GanArgs,
+    /// Output BVH file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// The GAN engine's own options (shared with other commands that run it).
+#[derive(clap::Args, Clone, Debug)]
+pub struct GanArgs {
+    /// Seed for the generated variation (same seed and device give the same output).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// fast, balanced or quality.
+    #[arg(long, default_value = "balanced", value_parser = parse_preset)]
+    pub preset: Preset,
+    #[arg(long, value_enum, default_value = "flex")]
+    pub device: DeviceArg,
+    /// Keep the original's structure above this pyramid level (0 = free generation).
+    #[arg(long, default_value_t = 0)]
+    pub keep_structure: usize,
+    /// Save the trained model here.
+    #[arg(long, conflicts_with = "model")]
+    pub save_model: Option<PathBuf>,
+    /// Use this trained model instead of training.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Print the pyramid (levels, lengths, noise amplitudes) and training details.
+    #[arg(long)]
+    pub verbose: bool,
+}
+
+fn parse_preset(name: &str) -> Result<Preset, String> {
+    Preset::parse(name).ok_or_else(|| format!("unknown preset {name:?} (fast, balanced, quality)"))
+}
+
+pub fn run(args: Args) -> Result<(), Failure> {
+    let bvh = read_bvh(&args.input)?;
+    let motion = Motion::from_bvh(&bvh);
+    let frames = output_frames(&args, &motion)?;
+    let out = gan_resize(&motion, frames, &args.gan)?;
+    let text = motif::bvh::write(&out.to_bvh());
+    std::fs::write(&args.output, text).map_err(|e| Failure::io(&args.output, e))
+}
+
+/// The requested length in frames at the input's rate.
+fn output_frames(args: &Args, motion: &Motion) -> Result<usize, Failure> {
+    let input = motion.frames();
+    let frames = match (args.frames, args.seconds, args.ratio) {
+        (Some(n), _, _) => n,
+        (_, Some(s), _) if s.is_finite() && s > 0.0 => (s * motion.fps()).round() as usize + 1,
+        (_, _, Some(r)) if r.is_finite() && r > 0.0 => (r * input as f64).round() as usize,
+        _ => return Err(Failure("--seconds and --ratio take a positive number".into())),
+    };
+    if frames * 4 < input || frames > input * 8 {
+        return Err(Failure(format!("{frames} frames is outside 0.25×–8× of the input's {input} frames")));
+    }
+    Ok(frames)
+}
+
+/// Trains (or loads) a model for `motion` and generates `frames` frames with it.
+pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Motion, Failure> {
+    let device = match args.device {
+        DeviceArg::Flex => burn::prelude::Device::flex(),
+        DeviceArg::Wgpu => {
+            let (device, adapter) = motif::gan::device::wgpu().map_err(Failure)?;
+            if args.verbose {
+                eprintln!("wgpu adapter: {adapter}");
+            }
+            device
+        }
+    };
+    let model = match &args.model {
+        Some(path) => {
+            let bytes = std::fs::read(path).map_err(|e| Failure::io(path, e))?;
+            let model = Model::from_bytes(&bytes).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+            if model.features.template.skeleton != motion.skeleton {
+                return Err(Failure(format!("{}: the model was trained on another skeleton", path.display())));
+            }
+            model
+        }
+        None => train(motion, args, &device)?,
+    };
+    if let Some(path) = &args.save_model {
+        std::fs::write(path, model.to_bytes()).map_err(|e| Failure::io(path, e))?;
+    }
+    let options = GenerateOptions { seed: args.seed, keep_structure: args.keep_structure, ..GenerateOptions::default() };
+    model.generate(&device, frames, &options).map_err(Failure)
+}
+
+fn train(motion: &Motion, args: &GanArgs, device: &burn::prelude::Device) -> Result<Model, Failure> {
+    let prepared = Prepared::new(motion, FeatureOptions::default()).map_err(Failure)?;
+    let preset = args.preset;
+    let config = Config { seed: args.seed, ..Config::preset(preset) };
+    let mut trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| Failure(e.to_string()))?;
+    if args.verbose {
+        let f = &prepared.features;
+        eprintln!(
+            "training {} frames × {} channels at {:.1} fps, preset {preset}",
+            f.frames,
+            f.layout.channels,
+            f.template.fps()
+        );
+        for (k, (len, amp)) in trainer.lengths().iter().zip(trainer.amplitudes()).enumerate() {
+            eprintln!("  level {k}: {len} frames, noise amplitude {amp:.4}");
+        }
+    }
+    let bar = std::io::stderr().is_terminal();
+    while !trainer.is_done() {
+        let p = pollster::block_on(trainer.step(10)).map_err(|e| Failure(e.to_string()))?;
+        if bar {
+            draw(&p);
+        }
+    }
+    if bar {
+        eprintln!();
+    }
+    let p = trainer.progress();
+    if args.verbose {
+        eprintln!("trained in {:.1} s ({} restarts)", p.elapsed_s, p.restarts);
+    }
+    let gan = trainer.finish().map_err(|e| Failure(e.to_string()))?;
+    Ok(prepared.into_model(gan))
+}
+
+fn draw(p: &Progress) {
+    const WIDTH: usize = 30;
+    let filled = (p.fraction * WIDTH as f64).round() as usize;
+    let eta = p.eta_s.map_or("?".to_string(), |s| format!("{s:.0}s"));
+    eprint!(
+        "\r[{}{}] {:3.0}% level {}/{} rec {:.4} eta {eta}   ",
+        "#".repeat(filled),
+        ".".repeat(WIDTH - filled.min(WIDTH)),
+        p.fraction * 100.0,
+        (p.level + 1).min(p.levels),
+        p.levels,
+        p.losses.reconstruction
+    );
+    let _ = std::io::stderr().flush();
+}

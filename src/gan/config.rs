@@ -1,0 +1,86 @@
+//! Training settings and the three presets.
+
+use std::fmt;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    Fast,
+    Balanced,
+    Quality,
+}
+
+impl Preset {
+    pub fn parse(name: &str) -> Option<Preset> {
+        match name {
+            "fast" => Some(Preset::Fast),
+            "balanced" => Some(Preset::Balanced),
+            "quality" => Some(Preset::Quality),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Fast => "fast",
+            Preset::Balanced => "balanced",
+            Preset::Quality => "quality",
+        }
+    }
+}
+
+impl fmt::Display for Preset {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Everything that shapes training. `Config::preset` gives the measured defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    /// Coarsest level length as a fraction of the clip.
+    pub coarsest_ratio: f32,
+    /// Length growth from one level to the next.
+    pub growth: f32,
+    /// Hidden widths of both networks (the generator maps C → … → C, the critic C → … → 1).
+    pub hidden: Vec<usize>,
+    /// Training iterations per level.
+    pub iterations: usize,
+    /// Critic updates per generator update.
+    pub critic_steps: usize,
+    pub learning_rate: f64,
+    pub lambda_gp: f32,
+    pub lambda_rec: f32,
+    pub lambda_contact: f32,
+    /// Temporal coherence (the thesis's smoothness term); 0 switches it off.
+    pub lambda_coherence: f32,
+    /// Generator inputs from the frozen coarser levels drawn per level, reused across iterations.
+    pub pool: usize,
+    /// Losses are read back (and checked for divergence) every this many iterations.
+    pub check_every: usize,
+    pub seed: u64,
+}
+
+impl Config {
+    pub fn preset(preset: Preset) -> Config {
+        let (hidden, iterations) = match preset {
+            Preset::Fast => (vec![64, 128, 128], 150),
+            Preset::Balanced => (vec![128, 256, 256], 300),
+            Preset::Quality => (vec![128, 256, 256], 1000),
+        };
+        Config {
+            coarsest_ratio: 0.2,
+            growth: 4.0 / 3.0,
+            hidden,
+            iterations,
+            critic_steps: 2,
+            learning_rate: 1e-4,
+            lambda_gp: 1.0,
+            lambda_rec: 50.0,
+            lambda_contact: 5.0,
+            lambda_coherence: 0.0,
+            pool: 16,
+            check_every: 10,
+            seed: 0,
+        }
+    }
+}

@@ -1,0 +1,97 @@
+//! Root-drift control: keeps a generated root path within the original's spatial range.
+
+/// Root path (x, z) from per-frame displacements at channels `root` of `frames × channels` data.
+fn root_path(data: &[f32], channels: usize, root: [usize; 2]) -> Vec<[f32; 2]> {
+    let mut p = [0f32; 2];
+    data.chunks(channels)
+        .map(|row| {
+            let here = p;
+            p = [p[0] + row[root[0]], p[1] + row[root[1]]];
+            here
+        })
+        .collect()
+}
+
+/// Pulls a generated root path back into the original's range: the range is the original's
+/// extent, stretched along its net travel in proportion to the output's length (a walk may go
+/// further, a dance in place may not wander off). The overflow is smoothed over about a second
+/// and subtracted, a few times, so the correction never jerks.
+pub fn keep_root_in_range(data: &mut [f32], channels: usize, root: [usize; 2], original: &[f32]) {
+    let frames = data.len() / channels;
+    let reference = root_path(original, channels, root);
+    let ratio = frames.saturating_sub(1) as f32 / reference.len().saturating_sub(1).max(1) as f32;
+    let travel = |a: usize| reference.last().map_or(0.0, |p| p[a]) - reference[0][a];
+    let range: Vec<(f32, f32)> = (0..2)
+        .map(|a| {
+            let lo = reference.iter().map(|p| p[a]).fold(f32::INFINITY, f32::min);
+            let hi = reference.iter().map(|p| p[a]).fold(f32::NEG_INFINITY, f32::max);
+            let extra = (ratio - 1.0).max(0.0) * travel(a);
+            // A hair of slack so rounding in the running sum never counts as drift.
+            let slack = 1e-3 * (hi - lo).max(1e-3);
+            (lo + extra.min(0.0) - slack, hi + extra.max(0.0) + slack)
+        })
+        .collect();
+    let window = 15.min(frames / 4).max(1);
+    for _ in 0..4 {
+        let path = root_path(data, channels, root);
+        for (a, &(lo, hi)) in range.iter().enumerate() {
+            let over: Vec<f32> = path.iter().map(|p| p[a] - p[a].clamp(lo, hi)).collect();
+            if over.iter().all(|&o| o == 0.0) {
+                continue;
+            }
+            let smooth = box_blur(&box_blur(&over, window), window);
+            // New displacement = difference of the corrected path.
+            for t in 0..frames.saturating_sub(1) {
+                data[t * channels + root[a]] -= smooth[t + 1] - smooth[t];
+            }
+        }
+    }
+}
+
+/// Moving average with edge replication.
+fn box_blur(v: &[f32], half: usize) -> Vec<f32> {
+    let n = v.len() as isize;
+    (0..n)
+        .map(|i| {
+            let sum: f32 = (i - half as isize..=i + half as isize).map(|j| v[j.clamp(0, n - 1) as usize]).sum();
+            sum / (2 * half + 1) as f32
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `frames × 3` data whose channels 0 and 2 are x/z displacements.
+    fn with_steps(steps: impl Fn(usize) -> (f32, f32), frames: usize) -> Vec<f32> {
+        (0..frames).flat_map(|t| {
+            let (x, z) = steps(t);
+            [x, 0.0, z]
+        }).collect()
+    }
+
+    #[test]
+    fn a_wandering_dance_is_pulled_back_into_range() {
+        // The original circles in place within ±1; the generated one drifts off along x.
+        let original = with_steps(|t| { let a = t as f32 * 0.1; (-a.sin() * 0.1, a.cos() * 0.1) }, 100);
+        let mut generated = with_steps(|t| { let a = t as f32 * 0.1; (-a.sin() * 0.1 + 0.05, a.cos() * 0.1) }, 200);
+        let before = root_path(&generated, 3, [0, 2]);
+        assert!(before.iter().any(|p| p[0] > 5.0));
+        keep_root_in_range(&mut generated, 3, [0, 2], &original);
+        let after = root_path(&generated, 3, [0, 2]);
+        let max_x = after.iter().map(|p| p[0]).fold(f32::MIN, f32::max);
+        assert!(max_x < 1.5, "still drifts to x = {max_x}");
+        // Smooth: no step grows by more than a fraction of the original's.
+        assert!(generated.chunks(3).all(|r| r[0].abs() < 0.3));
+    }
+
+    #[test]
+    fn a_walk_may_travel_further_when_longer() {
+        let original = with_steps(|_| (0.1, 0.0), 100);
+        let mut generated = with_steps(|_| (0.1, 0.0), 200);
+        let kept = generated.clone();
+        keep_root_in_range(&mut generated, 3, [0, 2], &original);
+        assert_eq!(generated, kept);
+    }
+}

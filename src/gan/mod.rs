@@ -1,0 +1,23 @@
+//! The pyramid GAN engine: a SinGAN/GANimator-style stack of small 1D convolutional GANs trained
+//! on one clip, coarse to fine, then sampled at any length.
+//!
+//! `train` advances training in chunks ([`Trainer`]), `generate` samples a trained [`Gan`];
+//! `penalty` holds the exact gradient penalty, `contact` the differentiable foot-contact loss.
+
+pub mod bytes;
+mod clock;
+pub mod config;
+pub mod contact;
+pub mod drift;
+pub mod generate;
+pub mod losses;
+pub mod model;
+pub mod nets;
+pub mod penalty;
+pub mod pyramid;
+pub mod rng;
+pub mod train;
+
+pub use config::{Config, Preset};
+pub use model::Gan;
+pub use train::{Losses, Progress, TrainData, TrainError, Trainer};
