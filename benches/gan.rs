@@ -4,10 +4,8 @@
 //! `cargo bench --bench gan [-- quick]`: `quick` skips the full trainings. flex runs single-threaded.
 
 use burn::prelude::Device;
-use motif::gan::clip::{Model, Prepared};
 use motif::gan::footfix::fix_foot_skate;
-use motif::gan::generate::GenerateOptions;
-use motif::gan::{Config, Preset, Trainer};
+use motif::gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
 use motif::motion::Motion;
 use motif::motion::features::FeatureOptions;
 use std::time::Instant;
@@ -95,12 +93,12 @@ fn main() {
         let frames = 1000;
         let start = Instant::now();
         let out = model.generate(&flex, frames.min(model.input_frames() * 8), &GenerateOptions { foot_fix: false, ..Default::default() }).unwrap();
-        let gen = start.elapsed().as_secs_f64() * 1000.0 / out.frames() as f64;
+        let per_1000 = start.elapsed().as_secs_f64() * 1000.0 / out.frames() as f64;
         let contacts: Vec<bool> = (0..out.frames() * model.features.layout.feet.len()).map(|i| (i / 7) % 3 != 0).collect();
         let mut fixed = out.clone();
         let start = Instant::now();
         fix_foot_skate(&mut fixed, &model.features.layout.feet, &contacts);
         let fix = start.elapsed().as_secs_f64() * 1000.0;
-        println!("  generation: {gen:.2} s per 1000 frames; foot fix of {} frames: {fix:.2} ms", out.frames());
+        println!("  generation: {per_1000:.2} s per 1000 frames; foot fix of {} frames: {fix:.2} ms", out.frames());
     }
 }

@@ -5,3 +5,4 @@
 pub mod bvh;
 pub mod motion;
 pub mod gan;
+pub mod rng;

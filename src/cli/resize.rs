@@ -3,9 +3,7 @@
 
 use super::{Failure, read_bvh};
 use clap::{ArgGroup, ValueEnum};
-use motif::gan::clip::{Model, Prepared};
-use motif::gan::generate::GenerateOptions;
-use motif::gan::{Config, Preset, Progress, Trainer};
+use motif::gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
 use motif::motion::Motion;
 use motif::motion::features::FeatureOptions;
 use std::io::{IsTerminal, Write};

@@ -83,8 +83,8 @@ pub fn contact_layout(features: &Features) -> Option<ContactLayout> {
     Some(ContactLayout {
         feet,
         root_rotation: rotation(layout.chains[0][0]),
-        root_velocity: [layout.root, layout.root + 2],
-        root_height: layout.root + 1,
+        root: layout.root,
+        up: layout.up,
         scale: features.template.skeleton.height(),
     })
 }
@@ -186,7 +186,8 @@ impl Model {
         let c = layout.channels;
         let mut data = self.gan.generate_features(device, work, options.seed, options.keep_structure).await?;
         if options.drift_control {
-            let root = [layout.root, layout.root + 2];
+            let ground: Vec<usize> = (0..3).filter(|&a| a != layout.up).map(|a| layout.root + a).collect();
+            let root = [ground[0], ground[1]];
             keep_root_in_range(&mut data, c, root, &self.features.data);
         }
         let motion = self.features.decode(&data, work);
@@ -243,21 +244,12 @@ fn write_motion(w: &mut Writer, m: &Motion) {
         w.str(&j.name);
         w.usizes(&[j.parent.map_or(0, |p| p + 1), j.first_channel]);
         w.f32s(&j.offset.to_array());
-        w.usizes(&j.channels.iter().map(|&c| CHANNELS.iter().position(|&k| k == c).unwrap()).collect::<Vec<_>>());
+        w.str(&j.channels.iter().map(|c| c.name()).collect::<Vec<_>>().join(" "));
         w.f32s(&j.end_site.map(|e| e.to_array().to_vec()).unwrap_or_default());
     }
     w.f32s(&m.rotations.iter().flat_map(|q| q.to_array()).collect::<Vec<_>>());
     w.f32s(&vec3s(&m.translations));
 }
-
-const CHANNELS: [Channel; 6] = [
-    Channel::Xposition,
-    Channel::Yposition,
-    Channel::Zposition,
-    Channel::Xrotation,
-    Channel::Yrotation,
-    Channel::Zrotation,
-];
 
 fn read_motion(r: &mut Reader) -> Result<Motion, ModelError> {
     let bad = |m: &str| ModelError::Corrupt(format!("its clip: {m}"));
@@ -268,7 +260,7 @@ fn read_motion(r: &mut Reader) -> Result<Motion, ModelError> {
         let name = r.str("joint name")?;
         let ids = r.usizes("joint indices")?;
         let offset = r.f32s("joint offset")?;
-        let channels = r.usizes("joint channels")?;
+        let channels = r.str("joint channels")?;
         let end = r.f32s("end site")?;
         let parent = match ids.first() {
             Some(0) => None,
@@ -279,8 +271,8 @@ fn read_motion(r: &mut Reader) -> Result<Motion, ModelError> {
             return Err(bad("a joint record has the wrong size"));
         }
         let channels = channels
-            .iter()
-            .map(|&c| CHANNELS.get(c).copied().ok_or_else(|| bad("unknown channel")))
+            .split_whitespace()
+            .map(|c| Channel::from_name(c).ok_or_else(|| bad("unknown channel")))
             .collect::<Result<Vec<_>, _>>()?;
         joints.push(Joint {
             name,
@@ -302,4 +294,137 @@ fn read_motion(r: &mut Reader) -> Result<Motion, ModelError> {
         rotations: rotations.chunks_exact(4).map(Quat::from_slice).collect(),
         translations: translations.chunks_exact(3).map(Vec3::from_slice).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gan::test_clip::walk;
+    use crate::gan::contact::ContactLoss;
+    use crate::gan::nets::{read, upload};
+    use crate::gan::{Config, Preset, Trainer, pyramid};
+
+    pub fn tiny_config() -> Config {
+        Config { hidden: vec![16, 16, 16], iterations: 30, coarsest_ratio: 0.3, growth: 1.6, learning_rate: 1e-3, ..Config::preset(Preset::Fast) }
+    }
+
+    fn trained(motion: &Motion, device: &Device) -> Model {
+        let prepared = Prepared::new(motion, FeatureOptions::default()).unwrap();
+        assert!(prepared.train_data().contact.is_some(), "the test walk has feet");
+        let mut trainer = Trainer::new(prepared.train_data(), tiny_config(), device).unwrap();
+        while !trainer.is_done() {
+            pollster::block_on(trainer.step(20)).unwrap();
+        }
+        prepared.into_model(trainer.finish().unwrap())
+    }
+
+    #[test]
+    fn trains_generates_exact_lengths_and_round_trips() {
+        let device = Device::flex();
+        let input = walk(48);
+        let model = trained(&input, &device);
+        assert_eq!(model.input_frames(), 48);
+        let options = GenerateOptions { seed: 3, ..GenerateOptions::default() };
+        for frames in [12, 48, 100, 384] {
+            let out = model.generate(&device, frames, &options).unwrap();
+            assert_eq!(out.frames(), frames);
+            assert_eq!(out.frame_time, input.frame_time);
+            assert!(out.rotations.iter().all(|q| q.is_finite()) && out.translations.iter().all(|p| p.is_finite()));
+            let text = crate::bvh::write(&out.to_bvh());
+            let back = crate::bvh::read(&text).expect("generated BVH reads back");
+            assert_eq!((back.frames(), back.joints.len()), (frames, input.skeleton.joints.len()));
+        }
+        assert!(model.generate(&device, 11, &options).is_err(), "below 0.25×");
+        assert!(model.generate(&device, 385, &options).is_err(), "above 8×");
+
+        // Same seed, same output; another seed, another output; structure mode differs again.
+        let a = model.generate(&device, 96, &options).unwrap();
+        assert_eq!(a, model.generate(&device, 96, &options).unwrap());
+        assert_ne!(a, model.generate(&device, 96, &GenerateOptions { seed: 4, ..options.clone() }).unwrap());
+        let kept = GenerateOptions { keep_structure: 2, ..options.clone() };
+        assert_ne!(a, model.generate(&device, 96, &kept).unwrap());
+
+        // Save → load → generate gives the same motion.
+        let bytes = model.to_bytes();
+        let loaded = Model::from_bytes(&bytes).unwrap();
+        assert_eq!(loaded, model);
+        assert_eq!(loaded.generate(&device, 96, &options).unwrap(), a);
+
+        // Damaged files are named as such.
+        assert_eq!(Model::from_bytes(b"hello"), Err(ModelError::NotAModel));
+        let mut flipped = bytes.clone();
+        flipped[bytes.len() / 2] ^= 1;
+        assert!(matches!(Model::from_bytes(&flipped), Err(ModelError::Corrupt(m)) if m.contains("checksum")));
+        assert!(matches!(Model::from_bytes(&bytes[..bytes.len() - 9]), Err(ModelError::Corrupt(_))));
+        let mut newer = bytes.clone();
+        newer[8] = 99;
+        assert_eq!(Model::from_bytes(&newer), Err(ModelError::Version { found: 99, expected: 1 }));
+    }
+
+    #[test]
+    fn tensor_fk_of_the_feet_matches_the_motion_module() {
+        let device = Device::flex();
+        let prepared = Prepared::new(&walk(40), FeatureOptions::default()).unwrap();
+        let f = &prepared.features;
+        let (frames, channels) = (f.frames, f.layout.channels);
+        // Identity normalisation: the loss reads raw features.
+        let loss = ContactLoss::new(contact_layout(f).unwrap(), vec![0.0; channels], vec![1.0; channels]);
+        let x = upload(&pyramid::to_channel_major(&f.data, frames, channels), channels, frames, &device);
+        let steps = loss.foot_steps(&x);
+        let reference = f.foot_positions(&f.data, frames);
+        let feet = f.layout.feet.len();
+        assert_eq!(steps.len(), feet);
+        for (n, step) in steps.into_iter().enumerate() {
+            let v = read(step);
+            for t in 0..frames - 1 {
+                let want = reference[(t + 1) * feet + n] - reference[t * feet + n];
+                let got = Vec3::new(v[t], v[frames - 1 + t], v[2 * (frames - 1) + t]);
+                assert!((want - got).length() < 1e-3 * (1.0 + want.length()), "foot {n} frame {t}: {got} vs {want}");
+            }
+        }
+        // Sliding every planted foot makes the loss grow.
+        let still = read(loss.loss(x.clone()))[0];
+        let mut sliding = f.data.clone();
+        for row in sliding.chunks_mut(channels) {
+            row[f.layout.root + 0] += 3.0;
+        }
+        let slid = upload(&pyramid::to_channel_major(&sliding, frames, channels), channels, frames, &device);
+        assert!(read(loss.loss(slid))[0] > still + 0.5 * 3.0 / f.template.skeleton.height() * 0.5);
+    }
+
+    #[test]
+    fn foot_fix_plants_sliding_feet() {
+        let input = walk(48);
+        let prepared = Prepared::new(&input, FeatureOptions::default()).unwrap();
+        let layout = &prepared.features.layout;
+        let feet = layout.feet.len();
+        let contacts: Vec<bool> =
+            prepared.features.data.chunks(layout.channels).flat_map(|row| (0..feet).map(move |n| row[layout.contacts + n] > 0.5)).collect();
+        assert!(contacts.iter().any(|&c| c) && contacts.iter().any(|&c| !c));
+        // Drag the whole body forward: every planted foot now slides 0.7 units a frame.
+        let mut sliding = input.clone();
+        let n = input.skeleton.joints.len();
+        for t in 0..input.frames() {
+            sliding.translations[t * n].x += 0.7 * t as f32;
+        }
+        let before = sliding.world_positions();
+        let mut fixed = sliding.clone();
+        fix_foot_skate(&mut fixed, &layout.feet, &contacts);
+        let after = fixed.world_positions();
+        for (k, &foot) in layout.feet.iter().enumerate() {
+            // Toes ride on their foot's fix.
+            if layout.chains[k][..layout.chains[k].len() - 1].iter().any(|j| layout.feet.contains(j)) {
+                continue;
+            }
+            for t in 1..input.frames() {
+                if contacts[t * feet + k] && contacts[(t - 1) * feet + k] {
+                    let moved = (after[t * n + foot] - after[(t - 1) * n + foot]).length();
+                    assert!(moved < 0.05, "planted foot {foot} moved {moved} at frame {t}");
+                }
+            }
+        }
+        // Joints off the legs are untouched.
+        let head = input.skeleton.joints.iter().position(|j| j.name == "Spine").unwrap();
+        assert!((0..input.frames()).all(|t| (after[t * n + head] - before[t * n + head]).length() < 1e-4));
+    }
 }

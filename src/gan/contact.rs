@@ -25,10 +25,11 @@ pub struct FootChain {
 pub struct ContactLayout {
     pub feet: Vec<FootChain>,
     pub root_rotation: Rotation,
-    /// Root x and z displacement per frame (from frame t to t + 1).
-    pub root_velocity: [usize; 2],
-    /// Root height.
-    pub root_height: usize,
+    /// First of the root's three world-axis channels: displacement to the next frame on the
+    /// ground axes, absolute height on the up axis.
+    pub root: usize,
+    /// The up axis (0, 1 or 2).
+    pub up: usize,
     /// Lengths are divided by this (the skeleton height) so the loss is scale-free.
     pub scale: f32,
 }
@@ -72,36 +73,50 @@ impl ContactLoss {
         [r0, r1, r2]
     }
 
-    /// Mean over frames and feet of ‖foot velocity‖ · sigmoid(12 (contact − 0.5)).
-    pub fn loss(&self, x: Tensor<3>) -> Tensor<1> {
+    /// World displacement of each foot from frame t to t + 1, `[1, 3, T − 1]` per foot, in
+    /// feature units (the differentiable twin of `Features::foot_positions`' differences).
+    pub fn foot_steps(&self, x: &Tensor<3>) -> Vec<Tensor<3>> {
         let frames = x.dims()[2];
         let device = x.device();
         let l = &self.layout;
+        let root = self.rotation(x, l.root_rotation);
+        // Root displacement per world axis: the ground axes hold it, the up axis is absolute.
+        let axes = (0..3)
+            .map(|a| {
+                let v = self.channels(x, l.root + a, 1);
+                if a == l.up { v.clone().narrow(2, 1, frames - 1) - v.narrow(2, 0, frames - 1) } else { v.narrow(2, 0, frames - 1) }
+            })
+            .collect();
+        let step = Tensor::cat(axes, 1);
+        l.feet
+            .iter()
+            .map(|foot| {
+                // Foot position in the root's frame: o1 + R1 (o2 + R2 (… + R(n-1) on)).
+                let mut p: Option<Tensor<3>> = None;
+                for &(rotation, offset) in foot.joints.iter().rev() {
+                    let o = Tensor::<3>::from_data(TensorData::new(offset.to_vec(), [1, 3, 1]), &device)
+                        .repeat_dim(2, frames);
+                    p = Some(match p {
+                        None => o,
+                        // The child's position is rotated by this joint, then offset.
+                        Some(inner) => o + apply(&self.rotation(x, rotation), &inner),
+                    });
+                }
+                let world = apply(&root, &p.expect("a foot chain has a joint below the root"));
+                world.clone().narrow(2, 1, frames - 1) - world.narrow(2, 0, frames - 1) + step.clone()
+            })
+            .collect()
+    }
+
+    /// Mean over frames and feet of ‖foot velocity‖ / height · sigmoid(12 (contact − 0.5)).
+    pub fn loss(&self, x: Tensor<3>) -> Tensor<1> {
+        let frames = x.dims()[2];
+        let l = &self.layout;
         if frames < 2 || l.feet.is_empty() {
-            return Tensor::zeros([1], &device);
+            return Tensor::zeros([1], &x.device());
         }
-        let root = self.rotation(&x, l.root_rotation);
-        let vx = self.channels(&x, l.root_velocity[0], 1);
-        let vz = self.channels(&x, l.root_velocity[1], 1);
-        let y = self.channels(&x, l.root_height, 1);
-        // Root displacement from t to t + 1, for t in 0..T-1.
-        let dy = y.clone().narrow(2, 1, frames - 1) - y.narrow(2, 0, frames - 1);
-        let step = Tensor::cat(vec![vx.narrow(2, 0, frames - 1), dy, vz.narrow(2, 0, frames - 1)], 1);
-        let mut total = Tensor::zeros([1], &device);
-        for foot in &l.feet {
-            // Foot position in the root's frame: o1 + R1 (o2 + R2 (… + R(n-1) on)).
-            let mut p: Option<Tensor<3>> = None;
-            for &(rotation, offset) in foot.joints.iter().rev() {
-                let o = Tensor::<3>::from_data(TensorData::new(offset.to_vec(), [1, 3, 1]), &device)
-                    .repeat_dim(2, frames);
-                p = Some(match p {
-                    None => o,
-                    // The child's position is rotated by this joint, then offset.
-                    Some(inner) => o + apply(&self.rotation(&x, rotation), &inner),
-                });
-            }
-            let world = apply(&root, &p.unwrap());
-            let moved = world.clone().narrow(2, 1, frames - 1) - world.narrow(2, 0, frames - 1) + step.clone();
+        let mut total = Tensor::zeros([1], &x.device());
+        for (foot, moved) in l.feet.iter().zip(self.foot_steps(&x)) {
             let speed = moved.powi_scalar(2).sum_dim(1).add_scalar(1e-10).sqrt().div_scalar(l.scale);
             let on = self.channels(&x, foot.contact, 1).narrow(2, 0, frames - 1);
             let weight = burn::tensor::activation::sigmoid(on.sub_scalar(0.5).mul_scalar(12.0));

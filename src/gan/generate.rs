@@ -3,7 +3,7 @@
 use super::model::Gan;
 use super::nets::{read_async, upload};
 use super::pyramid;
-use super::rng::Rng;
+use super::rng::{Draws, Rng};
 use super::train::{Upsampler, residual, scaled};
 use burn::prelude::*;
 

@@ -5,10 +5,13 @@
 //! `penalty` holds the exact gradient penalty, `contact` the differentiable foot-contact loss.
 
 pub mod bytes;
+pub mod clip;
 mod clock;
 pub mod config;
 pub mod contact;
+pub mod device;
 pub mod drift;
+pub mod footfix;
 pub mod generate;
 pub mod losses;
 pub mod model;
@@ -17,7 +20,10 @@ pub mod penalty;
 pub mod pyramid;
 pub mod rng;
 pub mod train;
+#[cfg(test)]
+mod test_clip;
 
+pub use clip::{GenerateOptions, Model, Prepared};
 pub use config::{Config, Preset};
 pub use model::Gan;
 pub use train::{Losses, Progress, TrainData, TrainError, Trainer};

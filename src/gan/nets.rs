@@ -2,7 +2,7 @@
 //! LeakyReLU(0.2) between them (none after the last). Weights are drawn on the host from a seeded
 //! [`Rng`], so a seed gives the same network on every device.
 
-use super::rng::Rng;
+use super::rng::{Draws, Rng};
 use burn::module::Param;
 use burn::prelude::*;
 use burn::tensor::activation::leaky_relu;
@@ -24,7 +24,7 @@ impl Conv {
     /// PyTorch's default initialisation: uniform in ±1/√fan_in for weight and bias.
     fn init(inputs: usize, outputs: usize, rng: &mut Rng, device: &Device) -> Self {
         let bound = 1.0 / ((inputs * KERNEL) as f32).sqrt();
-        let mut draw = |n: usize| (0..n).map(|_| (rng.uniform() * 2.0 - 1.0) * bound).collect::<Vec<_>>();
+        let mut draw = |n: usize| (0..n).map(|_| (rng.unit() * 2.0 - 1.0) * bound).collect::<Vec<_>>();
         let weight = draw(outputs * inputs * KERNEL);
         let bias = draw(outputs);
         Conv::from_values(&weight, &bias, inputs, outputs, device)

@@ -62,7 +62,7 @@ pub fn gradient_penalty(critic: &Net, real: Tensor<3>, fake: Tensor<3>, alpha: f
 mod tests {
     use super::*;
     use crate::gan::nets::{read, upload};
-    use crate::gan::rng::Rng;
+    use crate::gan::rng::{Draws, Rng};
 
     const WIDTHS: [usize; 5] = [5, 7, 9, 7, 1];
     const FRAMES: usize = 9;

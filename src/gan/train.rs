@@ -8,7 +8,7 @@ use super::model::{Gan, LevelWeights, Normalisation};
 use super::nets::{Net, read_async, upload};
 use super::penalty::gradient_penalty;
 use super::pyramid;
-use super::rng::Rng;
+use super::rng::{Draws, Rng, stream};
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use std::fmt;
@@ -166,7 +166,7 @@ impl Trainer {
         let levels = pyramid::build_levels(&normalised, channels, &lengths);
         let amplitudes = pyramid::amplitudes(&levels, channels);
         let rng = Rng::new(config.seed);
-        let z_star = rng.fork(u64::MAX).normals(channels * lengths[0]);
+        let z_star = stream(config.seed, u64::MAX).normals(channels * lengths[0]);
         let pool = vec![];
         Ok(Trainer {
             device: device.clone().autodiff(),
@@ -292,7 +292,7 @@ impl Trainer {
         let (g, d) = match (self.trained.last(), &self.last_critic) {
             (Some(g), Some(d)) => (Net::from_values(&g.0, &gw, device), Net::from_values(&d.0, &dw, device)),
             _ => {
-                let mut init = self.rng.fork(level as u64);
+                let mut init = stream(self.config.seed, level as u64);
                 (Net::new(&gw, &mut init, device), Net::new(&dw, &mut init, device))
             }
         };
@@ -341,7 +341,7 @@ impl Trainer {
         for _ in 0..config.critic_steps {
             let d_real = run.d.forward(run.real.clone()).mean();
             let d_fake = run.d.forward(fake_const.clone()).mean();
-            let gp = gradient_penalty(&run.d, run.real.clone(), fake_const.clone(), rng.uniform());
+            let gp = gradient_penalty(&run.d, run.real.clone(), fake_const.clone(), rng.unit());
             let loss = (d_fake - d_real).mul_scalar(0.5) + gp.mul_scalar(config.lambda_gp);
             critic_loss = loss.clone().detach();
             let grads = GradientsParams::from_grads(loss.backward(), &run.d);
