@@ -93,7 +93,7 @@ const LOSS_LIMIT: f32 = 1e6;
 ///     let p = trainer.step(10).await?; // bounded chunk; yield to the UI between chunks
 ///     println!("level {}/{} it {} eta {:?}", p.level, p.levels, p.iteration, p.eta_s);
 /// }
-/// let gan = trainer.finish().await?; // also valid after stopping early: trained levels only
+/// let gan = trainer.finish()?; // also valid after stopping early: trained levels only
 /// # Ok(()) }
 /// ```
 pub struct Trainer {
