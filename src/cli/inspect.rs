@@ -42,6 +42,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let statics = static_joints(&motion, FeatureOptions::default().static_epsilon);
     let count = statics.iter().filter(|&&s| s).count();
     println!("static:     {count} joints: {}", names(&mut (0..statics.len()).filter(|&j| statics[j])));
+    if motion.performance_start() > 0 {
+        println!("reference:  frame 0 is a T-pose reference frame; engines start at frame 1");
+    }
     println!("warnings:   {}", bvh.warnings.len());
     for warning in &bvh.warnings {
         println!("  line {}: {}", warning.line, warning.message);

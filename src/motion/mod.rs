@@ -10,6 +10,7 @@ pub mod contacts;
 pub mod features;
 mod fk;
 pub mod resample;
+mod reference_pose;
 pub mod rotation;
 mod skeleton;
 #[cfg(test)]
