@@ -3,6 +3,7 @@
 //! Each subcommand lives in its own file; errors print as one line `FILE:LINE: message`.
 
 mod compare;
+mod demo;
 mod eval;
 mod inspect;
 
@@ -26,6 +27,8 @@ enum Command {
     Eval(eval::Args),
     /// Run every method on one clip and print a markdown table of metrics and wall times.
     Compare(compare::Args),
+    /// Write the synthetic demo dance (a seeded sequence of distinct moves) as a BVH file.
+    Demo(demo::Args),
 }
 
 /// A failure to report as one line and a non-zero exit.
@@ -49,6 +52,7 @@ pub fn main() -> ExitCode {
         Command::Convert(args) => inspect::convert(args),
         Command::Eval(args) => eval::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Demo(args) => demo::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
