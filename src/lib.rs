@@ -5,6 +5,7 @@
 pub mod bvh;
 pub mod demo;
 pub mod motion;
+pub mod gan;
 pub mod methods;
 pub mod metrics;
 pub mod rng;

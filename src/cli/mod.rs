@@ -6,6 +6,7 @@ mod compare;
 mod demo;
 mod eval;
 mod inspect;
+pub mod resize;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +24,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Rewrite a BVH file, optionally at another frame rate.
     Convert(inspect::ConvertArgs),
+    /// Train the GAN on a clip and write it at a new length.
+    Resize(resize::Args),
     /// Print every quality metric of RESULT against ORIGINAL.
     Eval(eval::Args),
     /// Run every method on one clip and print a markdown table of metrics and wall times.
@@ -50,6 +53,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(args),
         Command::Convert(args) => inspect::convert(args),
+        Command::Resize(args) => resize::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Demo(args) => demo::run(args),
