@@ -143,7 +143,11 @@ impl Component for App {
             engine,
             device: None,
             target: Target { unit: Unit::Ratio, value: 2.0 },
-            preset: shared.preset.clone().filter(|p| engine::preset_label(p).is_some()).unwrap_or_else(|| "fast".into()),
+            preset: shared
+                .preset
+                .clone()
+                .filter(|p| engine::preset_label(p).is_some())
+                .unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),
             training: Training::Idle,

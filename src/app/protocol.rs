@@ -20,13 +20,27 @@ pub enum Request {
 /// Worker → page.
 pub enum Reply {
     /// Where training runs, said once the worker has looked for WebGPU.
-    Device { label: String },
+    Device {
+        label: String,
+    },
     Progress(Status),
     /// A model is ready: trained (fully or not), or loaded.
-    Trained { levels: usize, note: String },
-    Generated { bvh: String, seed: u64, structure: usize, millis: f64 },
-    Model { bytes: Vec<u8> },
-    Failed { message: String },
+    Trained {
+        levels: usize,
+        note: String,
+    },
+    Generated {
+        bvh: String,
+        seed: u64,
+        structure: usize,
+        millis: f64,
+    },
+    Model {
+        bytes: Vec<u8>,
+    },
+    Failed {
+        message: String,
+    },
 }
 
 struct Writer(Object);
@@ -85,7 +99,9 @@ impl Request {
                 .num("seed", *seed as f64)
                 .num("structure", *structure as f64),
             Request::SaveModel => Writer::new("save-model"),
-            Request::LoadModel { bytes, name } => Writer::new("load-model").bytes("bytes", bytes).set("name", name.into()),
+            Request::LoadModel { bytes, name } => {
+                Writer::new("load-model").bytes("bytes", bytes).set("name", name.into())
+            }
         }
         .0
         .into()
@@ -129,7 +145,9 @@ impl Reply {
                     None => w,
                 }
             }
-            Reply::Trained { levels, note } => Writer::new("trained").num("levels", *levels as f64).set("note", note.into()),
+            Reply::Trained { levels, note } => {
+                Writer::new("trained").num("levels", *levels as f64).set("note", note.into())
+            }
             Reply::Generated { bvh, seed, structure, millis } => Writer::new("generated")
                 .set("bvh", bvh.into())
                 .num("seed", *seed as f64)

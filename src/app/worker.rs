@@ -70,7 +70,8 @@ fn handle(state: &Shared, request: Request) {
             state.borrow_mut().cancel = cancel.clone();
             let state = state.clone();
             spawn_local(async move {
-                let done = train::run(&motion, &preset, &compute, &cancel, |status| post(Reply::Progress(status))).await;
+                let done =
+                    train::run(&motion, &preset, &compute, &cancel, |status| post(Reply::Progress(status))).await;
                 match done {
                     Ok(finished) => {
                         let mut state = state.borrow_mut();

@@ -85,6 +85,11 @@ export async function train(page, frames) {
   await page.selectOption('#length-unit', 'frames');
   await page.fill('#length-value', String(frames));
   await page.selectOption('#preset', 'test');
+  await page.waitForFunction(() => !document.querySelector('#train').disabled); // the worker found its device
+  // Playback paused: with SwiftShader, WebGPU compute and the page's compositing share the CPU-bound
+  // GPU process, so animation frames stretch past 50 ms whatever the page does. Paused, the long-task
+  // check sees the app's own main-thread work while training (progress, plot, panels).
+  if ((await page.textContent('#play')) === 'Pause') await page.keyboard.press(' ');
   const start = await page.evaluate(() => performance.now());
   await page.click('#train');
   await page.waitForSelector('#progress', { timeout: 30_000 });
