@@ -82,7 +82,7 @@ pub(crate) fn synthetic_dance(frames: usize, fps: f64, slide: f32) -> Motion {
 
 fn assert_lengths(motion: &Motion, what: &str) {
     let n = motion.frames();
-    for frames in [0, 1, 2, n / 3, n / 2, n - 1, n, n + 1, 2 * n, 3 * n + 7] {
+    for frames in [0, 1, 2, n / 3, n / 2, n.saturating_sub(1), n, n + 1, 2 * n, 3 * n + 7] {
         for method in Method::ALL {
             let out = run(method, motion, frames, 5);
             assert_eq!(out.frames(), frames, "{what}: {} to {frames}", method.name());
@@ -99,8 +99,11 @@ fn every_method_gives_exactly_the_requested_length() {
     for method in Method::ALL {
         assert_eq!(run(method, &empty, 4, 0).frames(), 4);
     }
-    if let Some(walk) = real_clip("cmu_12_01_walk_pybvh.bvh") {
-        assert_lengths(&walk, "cmu walk");
+    // A walk, 60 unrelated face poses on a 163-joint rig, four rotation orders, one frame.
+    for file in ["cmu_12_01_walk_pybvh.bvh", "makehuman_face-poseunits.bvh", "pybvh_bvh_example_mixed_orders.bvh", "makehuman_benchmark_pose.bvh"] {
+        if let Some(clip) = real_clip(file) {
+            assert_lengths(&clip, file);
+        }
     }
 }
 
