@@ -1,5 +1,7 @@
 // Times the plain-Rust methods and metrics compiled to wasm32, in Node (V8, as in Chromium).
-// Usage: node run.mjs PATH/TO/motif_wasm_methods_bench.wasm SHARED_BVH_DIR
+//   cargo build --release --target wasm32-unknown-unknown   (in this folder; add
+//     RUSTFLAGS="-C target-feature=+simd128" for the SIMD figures)
+//   node run.mjs $CARGO_TARGET_DIR/wasm32-unknown-unknown/release/motif_wasm_methods_bench.wasm ../../../shared/bvh
 import { readFileSync, existsSync } from 'node:fs';
 
 const [wasmPath, bvhDir] = process.argv.slice(2);
