@@ -3,8 +3,10 @@
 //! Each subcommand lives in its own file; errors print as one line `FILE:LINE: message`.
 
 mod compare;
+mod demo;
 mod eval;
 mod inspect;
+pub mod resize;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -22,10 +24,14 @@ enum Command {
     Inspect(inspect::Args),
     /// Rewrite a BVH file, optionally at another frame rate.
     Convert(inspect::ConvertArgs),
+    /// Train the GAN on a clip and write it at a new length.
+    Resize(resize::Args),
     /// Print every quality metric of RESULT against ORIGINAL.
     Eval(eval::Args),
     /// Run every method on one clip and print a markdown table of metrics and wall times.
     Compare(compare::Args),
+    /// Write the synthetic demo dance (a seeded sequence of distinct moves) as a BVH file.
+    Demo(demo::Args),
 }
 
 /// A failure to report as one line and a non-zero exit.
@@ -47,8 +53,10 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(args),
         Command::Convert(args) => inspect::convert(args),
+        Command::Resize(args) => resize::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Demo(args) => demo::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

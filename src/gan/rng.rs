@@ -1,0 +1,27 @@
+//! Seeded draws on the host (the crate's SplitMix64), so that weights and noise are bit-identical
+//! on every device and every run with the same seed.
+
+pub use crate::rng::Rng;
+
+pub trait Draws {
+    /// `n` standard normals.
+    fn normals(&mut self, n: usize) -> Vec<f32>;
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f32;
+}
+
+impl Draws for Rng {
+    fn normals(&mut self, n: usize) -> Vec<f32> {
+        (0..n).map(|_| self.normal() as f32).collect()
+    }
+
+    fn unit(&mut self) -> f32 {
+        self.next_f64() as f32
+    }
+}
+
+/// An independent stream for `label` (a level, a purpose) under `seed`.
+pub fn stream(seed: u64, label: u64) -> Rng {
+    // Mixing by multiplication keeps streams apart (adding SplitMix's own increment would only shift them).
+    Rng::new(seed ^ label.wrapping_add(1).wrapping_mul(0xD1B5_4A32_D192_ED03))
+}
