@@ -103,7 +103,7 @@ fn eval_and_compare_print_the_metrics() {
     assert!(text.lines().next().unwrap().contains("100.0%"), "a clip covers itself: {text}");
     assert_eq!(text.lines().count(), motif::metrics::Metrics::COLUMNS.len());
 
-    let out = motif(&["compare", file, "--ratio", "1.5", "--seed", "3"]);
+    let out = motif(&["compare", file, "--ratio", "1.5", "--seed", "3", "--no-gan"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let table = String::from_utf8(out.stdout).unwrap();
     for method in motif::methods::Method::ALL {
@@ -117,4 +117,12 @@ fn eval_and_compare_print_the_metrics() {
     assert!(!out.status.success());
     assert!(String::from_utf8(out.stderr).unwrap().contains("joint names differ"));
     assert!(!motif(&["compare", file]).status.success(), "a length is required");
+
+    let resized = scratch("seam.bvh");
+    let out = motif(&["resize", file, "--frames", "50", "--method", "seam", "-o", resized.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = motif(&["inspect", resized.to_str().unwrap()]);
+    assert!(String::from_utf8(out.stdout).unwrap().contains("frames:     50"));
+    let out = motif(&["resize", file, "--frames", "50", "--method", "magic", "-o", resized.to_str().unwrap()]);
+    assert!(String::from_utf8(out.stderr).unwrap().contains("unknown method \"magic\" (gan, resample, drop, seam, match)"));
 }

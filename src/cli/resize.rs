@@ -1,9 +1,10 @@
 //! `motif resize`: train the pyramid GAN on a clip (or load a trained model) and write the clip
-//! at a new length.
+//! at a new length; `--method` picks a training-free method instead.
 
 use super::{Failure, read_bvh};
 use clap::{ArgGroup, ValueEnum};
 use motif::gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
+use motif::methods::Method;
 use motif::motion::Motion;
 use motif::motion::features::FeatureOptions;
 use std::io::{IsTerminal, Write};
@@ -31,6 +32,9 @@ pub struct Args {
     /// Output length as a multiple of the input's (0.25 to 8).
     #[arg(long)]
     pub ratio: Option<f64>,
+    /// gan (train the pyramid GAN), or a training-free method: match, resample, drop, seam.
+    #[arg(long, default_value = "gan", value_parser = parse_method)]
+    pub method: ResizeMethod,
     #[command(flatten)]
     pub gan: GanArgs,
     /// Output BVH file.
@@ -63,6 +67,23 @@ pub struct GanArgs {
     pub verbose: bool,
 }
 
+/// What `--method` names: the GAN, or one of `motif::methods`.
+#[derive(Clone, Copy, Debug)]
+pub enum ResizeMethod {
+    Gan,
+    Other(Method),
+}
+
+fn parse_method(name: &str) -> Result<ResizeMethod, String> {
+    if name == "gan" {
+        return Ok(ResizeMethod::Gan);
+    }
+    Method::from_name(name).map(ResizeMethod::Other).ok_or_else(|| {
+        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+        format!("unknown method {name:?} (gan, {})", names.join(", "))
+    })
+}
+
 fn parse_preset(name: &str) -> Result<Preset, String> {
     Preset::parse(name).ok_or_else(|| format!("unknown preset {name:?} (fast, balanced, quality)"))
 }
@@ -71,7 +92,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let bvh = read_bvh(&args.input)?;
     let motion = Motion::from_bvh(&bvh);
     let frames = output_frames(&args, &motion)?;
-    let out = gan_resize(&motion, frames, &args.gan)?;
+    let out = match args.method {
+        ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan)?,
+        ResizeMethod::Other(method) => motif::methods::run(method, &motion, frames, args.gan.seed),
+    };
     let text = motif::bvh::write(&out.to_bvh());
     std::fs::write(&args.output, text).map_err(|e| Failure::io(&args.output, e))
 }
