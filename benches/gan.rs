@@ -33,14 +33,15 @@ fn per_level(prepared: &Prepared, preset: Preset, device: &Device, n: usize) -> 
     out
 }
 
-fn full_training(prepared: &Prepared, preset: Preset, device: &Device) -> (Model, f64) {
-    let mut trainer = Trainer::new(prepared.train_data(), Config::preset(preset), device).unwrap();
-    let start = Instant::now();
+/// The trained model, wall seconds and CPU seconds.
+fn full_training(prepared: &Prepared, config: Config, device: &Device) -> (Model, f64, f64) {
+    let mut trainer = Trainer::new(prepared.train_data(), config, device).unwrap();
+    let (start, cpu) = (Instant::now(), cpu_seconds());
     while !trainer.is_done() {
         pollster::block_on(trainer.step(50)).unwrap();
     }
-    let secs = start.elapsed().as_secs_f64();
-    (prepared.clone().into_model(trainer.finish().unwrap()), secs)
+    let (wall, cpu) = (start.elapsed().as_secs_f64(), cpu_seconds() - cpu);
+    (prepared.clone().into_model(trainer.finish().unwrap()), wall, cpu)
 }
 
 fn reconstruction_rmse(model: &Model, device: &Device) -> f32 {
@@ -49,8 +50,65 @@ fn reconstruction_rmse(model: &Model, device: &Device) -> f32 {
     (a.iter().zip(&b).map(|(x, y)| (x - y).powi(2)).sum::<f32>() / a.len() as f32).sqrt()
 }
 
+/// CPU seconds used by this process (fair under the shared machine's load; Linux only).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+/// Coverage and diversities of 2× samples against the original (mean over `seeds`).
+fn quality(model: &Model, original: &Motion, seeds: u64) -> String {
+    let device = Device::flex();
+    let frames = original.frames() * 2;
+    let mut sums = [0.0; 3];
+    for seed in 0..seeds {
+        let out = model.generate(&device, frames, &GenerateOptions { seed, ..Default::default() }).unwrap();
+        let m = motif::metrics::evaluate(original, &out).patch;
+        for (s, v) in sums.iter_mut().zip([m.coverage, m.global_diversity, m.local_diversity]) {
+            *s += v.unwrap_or(f64::NAN) / seeds as f64;
+        }
+    }
+    format!("coverage {:.1}%, global diversity {:.2}, local diversity {:.2}", sums[0] * 100.0, sums[1], sums[2])
+}
+
+/// `tune hidden=64,128,128 iterations=150 critic=2 lr=1e-4 [clip=FILE]`: one training and its quality.
+fn tune(args: &[String]) {
+    let mut config = Config::preset(Preset::Fast);
+    let mut clip = "cmu_12_01_walk_pybvh.bvh".to_string();
+    for arg in args {
+        let (key, value) = arg.split_once('=').expect("key=value");
+        match key {
+            "hidden" => config.hidden = value.split(',').map(|v| v.parse().unwrap()).collect(),
+            "iterations" => config.iterations = value.parse().unwrap(),
+            "critic" => config.critic_steps = value.parse().unwrap(),
+            "lr" => config.learning_rate = value.parse().unwrap(),
+            "clip" => clip = value.to_string(),
+            _ => panic!("unknown setting {key}"),
+        }
+    }
+    let Some(motion) = load(&clip) else { return println!("skipped: {BVH_DIR} not found") };
+    let prepared = Prepared::new(&motion, FeatureOptions::default()).unwrap();
+    let flex = Device::flex();
+    let (model, wall, cpu) = full_training(&prepared, config.clone(), &flex);
+    println!(
+        "{clip} {:?} it {} critic {} lr {}: {wall:.1} s wall, {cpu:.1} s CPU; rec RMSE {:.4}; {}",
+        config.hidden,
+        config.iterations,
+        config.critic_steps,
+        config.learning_rate,
+        reconstruction_rmse(&model, &flex),
+        quality(&model, &motion, 3)
+    );
+}
+
 fn main() {
-    let quick = std::env::args().any(|a| a == "quick");
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    if args.first().map(String::as_str) == Some("tune") {
+        return tune(&args[1..]);
+    }
+    let quick = args.iter().any(|a| a == "quick");
     let Some(walk) = load("cmu_12_01_walk_pybvh.bvh") else {
         println!("skipped: {BVH_DIR} not found");
         return;
@@ -81,14 +139,16 @@ fn main() {
     if quick {
         return;
     }
-    for (clip, motion) in [("walk", Some(walk.clone())), ("dance", load("rokoko_jesse_dance.bvh").map(|m| Prepared::new(&m, FeatureOptions::default()).unwrap()))] {
-        let Some(prepared) = motion else { continue };
-        let (model, secs) = full_training(&prepared, Preset::Balanced, &flex);
+    for clip in ["cmu_12_01_walk_pybvh.bvh", "rokoko_jesse_dance.bvh"] {
+        let Some(original) = load(clip) else { continue };
+        let prepared = Prepared::new(&original, FeatureOptions::default()).unwrap();
+        let (model, wall, cpu) = full_training(&prepared, Config::preset(Preset::Balanced), &flex);
         println!(
-            "balanced training on flex, {clip} ({} frames): {secs:.1} s, reconstruction RMSE {:.4} (normalised; level-0 amplitude {:.3})",
+            "balanced training on flex, {clip} ({} frames at 30 fps): {wall:.1} s wall, {cpu:.1} s CPU; reconstruction RMSE {:.4} (normalised; level-0 amplitude {:.3}); 2x: {}",
             prepared.features.frames,
             reconstruction_rmse(&model, &flex),
-            model.gan.amplitudes[0]
+            model.gan.amplitudes[0],
+            quality(&model, &original, 5)
         );
         let frames = 1000;
         let start = Instant::now();
