@@ -1,7 +1,8 @@
 //! GAN engine figures: iterations/s per level (flex and wgpu, per preset), full balanced training
 //! wall time on flex, generation time per 1000 frames, foot-fix time.
 //!
-//! `cargo bench --bench gan [-- quick]`: `quick` skips the full trainings. flex runs single-threaded.
+//! `cargo bench --bench gan [-- quick]`: `quick` stops after the flex iteration rates. flex runs
+//! single-threaded; times are wall clock, trainings also report CPU seconds (fair under load).
 
 use burn::prelude::Device;
 use motif::gan::footfix::fix_foot_skate;
@@ -125,17 +126,14 @@ fn main() {
         println!("wgpu adapter: {name}");
         d
     });
-    for preset in [Preset::Fast, Preset::Balanced, Preset::Quality] {
-        let mut devices = vec![("flex", flex.clone())];
-        if let Ok(d) = &wgpu {
-            devices.push(("wgpu", d.clone()));
-        }
-        for (name, device) in devices {
-            let levels = per_level(&walk, preset, &device, 5);
+    let per_preset = |name: &str, device: &Device| {
+        for preset in [Preset::Fast, Preset::Balanced, Preset::Quality] {
+            let levels = per_level(&walk, preset, device, 5);
             let row: Vec<String> = levels.iter().map(|(len, s)| format!("{len}f {:.1}", 1.0 / s)).collect();
             println!("{preset:>8} {name}: it/s per level: {}", row.join(", "));
         }
-    }
+    };
+    per_preset("flex", &flex);
     if quick {
         return;
     }
@@ -160,5 +158,9 @@ fn main() {
         fix_foot_skate(&mut fixed, &model.features.layout.feet, &contacts);
         let fix = start.elapsed().as_secs_f64() * 1000.0;
         println!("  generation: {per_1000:.2} s per 1000 frames; foot fix of {} frames: {fix:.2} ms", out.frames());
+    }
+    // Last: lavapipe is slow (a CPU rasteriser compiling shaders), and only a check that wgpu runs.
+    if let Ok(device) = &wgpu {
+        per_preset("wgpu", device);
     }
 }
