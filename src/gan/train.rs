@@ -262,18 +262,23 @@ impl Trainer {
 
     /// The trained model so far: every finished level (all of them once `is_done`).
     pub fn finish(self) -> Result<Gan, TrainError> {
+        self.trained_so_far()
+    }
+
+    /// The same without ending training (e.g. to preview while later levels train).
+    pub fn trained_so_far(&self) -> Result<Gan, TrainError> {
         if self.trained.is_empty() {
             return Err(TrainError::BadInput("stopped before the first level was trained".into()));
         }
         Ok(Gan {
             channels: self.channels,
             hidden: self.config.hidden.clone(),
-            lengths: self.lengths,
-            amplitudes: self.amplitudes,
-            norm: self.norm,
+            lengths: self.lengths.clone(),
+            amplitudes: self.amplitudes.clone(),
+            norm: self.norm.clone(),
             original: self.levels.last().unwrap().clone(),
-            z_star: self.z_star,
-            generators: self.trained,
+            z_star: self.z_star.clone(),
+            generators: self.trained.clone(),
         })
     }
 
