@@ -1,24 +1,19 @@
-//! `motif compare IN (--frames N | --ratio R)`: every method on one clip at one length, the GAN
+//! `motif compare IN (--frames N | --seconds S | --ratio R)`: every method on one clip at one length, the GAN
 //! included, with all metrics and wall times, as a markdown table (the teaching table).
 
 use super::eval::read_motion;
 use super::resize::{GanArgs, gan_resize};
-use super::{Failure, target_frames};
+use super::{Failure, Length};
 use motif::methods::{Method, run as run_method};
 use motif::metrics::{Metrics, evaluate};
 use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(clap::Args)]
-#[command(group(clap::ArgGroup::new("length").required(true).args(["frames", "ratio"])))]
 pub struct Args {
     pub input: PathBuf,
-    /// Target length in frames.
-    #[arg(long)]
-    pub frames: Option<usize>,
-    /// Target length as a multiple of the input's.
-    #[arg(long)]
-    pub ratio: Option<f64>,
+    #[command(flatten)]
+    pub length: Length,
     /// Also write each result as DIR/<input>_<method>.bvh.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -32,7 +27,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let original = read_motion(&args.input)?;
-    let frames = target_frames(original.frames(), args.frames, args.ratio)?;
+    let frames = args.length.frames_for(&original)?;
     let stem = args.input.file_stem().map_or("clip".into(), |s| s.to_string_lossy().into_owned());
     println!(
         "{}: {} → {} frames at {:.0} fps, seed {}\n",

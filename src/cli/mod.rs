@@ -77,12 +77,29 @@ pub fn read_bvh(path: &std::path::Path) -> Result<motif::bvh::Bvh, Failure> {
     Ok(bvh)
 }
 
-/// The target length from `--frames` or `--ratio` (exactly one is given).
-pub fn target_frames(source: usize, frames: Option<usize>, ratio: Option<f64>) -> Result<usize, Failure> {
-    match (frames, ratio) {
-        (Some(frames), _) => Ok(frames),
-        (None, Some(ratio)) if ratio.is_finite() && ratio > 0.0 => Ok((source as f64 * ratio).round() as usize),
-        (None, Some(ratio)) => Err(Failure(format!("--ratio must be a positive number, got {ratio}"))),
-        (None, None) => Err(Failure("give --frames N or --ratio R".into())),
+/// A target length: exactly one of `--frames`, `--seconds` or `--ratio`.
+#[derive(clap::Args)]
+#[group(required = true, multiple = false)]
+pub struct Length {
+    /// Target length in frames (at the input's frame rate).
+    #[arg(long)]
+    pub frames: Option<usize>,
+    /// Target length in seconds.
+    #[arg(long)]
+    pub seconds: Option<f64>,
+    /// Target length as a multiple of the input's.
+    #[arg(long)]
+    pub ratio: Option<f64>,
+}
+
+impl Length {
+    /// The length in frames of `motion`'s rate.
+    pub fn frames_for(&self, motion: &motif::motion::Motion) -> Result<usize, Failure> {
+        match (self.frames, self.seconds, self.ratio) {
+            (Some(n), _, _) => Ok(n),
+            (_, Some(s), _) if s.is_finite() && s > 0.0 => Ok((s * motion.fps()).round() as usize + 1),
+            (_, _, Some(r)) if r.is_finite() && r > 0.0 => Ok((r * motion.frames() as f64).round() as usize),
+            _ => Err(Failure("--seconds and --ratio take a positive number".into())),
+        }
     }
 }

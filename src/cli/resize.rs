@@ -1,8 +1,8 @@
 //! `motif resize`: train the pyramid GAN on a clip (or load a trained model) and write the clip
 //! at a new length; `--method` picks a training-free method instead.
 
-use super::{Failure, read_bvh};
-use clap::{ArgGroup, ValueEnum};
+use super::{Failure, Length, read_bvh};
+use clap::ValueEnum;
 use motif::gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
 use motif::methods::Method;
 use motif::motion::Motion;
@@ -19,19 +19,11 @@ pub enum DeviceArg {
 }
 
 #[derive(clap::Args)]
-#[command(group(ArgGroup::new("length").required(true).args(["frames", "seconds", "ratio"])))]
 pub struct Args {
     /// Input BVH file.
     pub input: PathBuf,
-    /// Output length in frames (at the input's frame rate).
-    #[arg(long)]
-    pub frames: Option<usize>,
-    /// Output length in seconds.
-    #[arg(long)]
-    pub seconds: Option<f64>,
-    /// Output length as a multiple of the input's (0.25 to 8).
-    #[arg(long)]
-    pub ratio: Option<f64>,
+    #[command(flatten)]
+    pub length: Length,
     /// gan (train the pyramid GAN), or a training-free method: match, resample, drop, seam.
     #[arg(long, default_value = "gan", value_parser = parse_method)]
     pub method: ResizeMethod,
@@ -103,12 +95,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
 /// The requested length in frames at the input's rate.
 fn output_frames(args: &Args, motion: &Motion) -> Result<usize, Failure> {
     let input = motion.frames();
-    let frames = match (args.frames, args.seconds, args.ratio) {
-        (Some(n), _, _) => n,
-        (_, Some(s), _) if s.is_finite() && s > 0.0 => (s * motion.fps()).round() as usize + 1,
-        (_, _, Some(r)) if r.is_finite() && r > 0.0 => (r * input as f64).round() as usize,
-        _ => return Err(Failure("--seconds and --ratio take a positive number".into())),
-    };
+    let frames = args.length.frames_for(motion)?;
     if frames * 4 < input || frames > input * 8 {
         return Err(Failure(format!("{frames} frames is outside 0.25×–8× of the input's {input} frames")));
     }
