@@ -59,28 +59,45 @@ fn cpu_seconds() -> f64 {
     (ticks(11) + ticks(12)) / 100.0
 }
 
-/// Coverage and diversities of 2× samples against the original (mean over `seeds`).
+/// Means over `seeds` samples at 2× and at 0.5× of coverage, diversities, foot skating, speed
+/// ratio and root drift against the original (drift control and foot fix on, as shipped).
 fn quality(model: &Model, original: &Motion, seeds: u64) -> String {
     let device = Device::flex();
-    let frames = original.frames() * 2;
-    let mut sums = [0.0; 3];
-    for seed in 0..seeds {
-        let out = model.generate(&device, frames, &GenerateOptions { seed, ..Default::default() }).unwrap();
-        let m = motif::metrics::evaluate(original, &out).patch;
-        for (s, v) in sums.iter_mut().zip([m.coverage, m.global_diversity, m.local_diversity]) {
-            *s += v.unwrap_or(f64::NAN) / seeds as f64;
+    let mut rows = vec![];
+    for ratio in [2.0, 0.5] {
+        let frames = (original.frames() as f64 * ratio).round() as usize;
+        let mut sums = [0.0; 6];
+        for seed in 0..seeds {
+            let out = model.generate(&device, frames, &GenerateOptions { seed, ..Default::default() }).unwrap();
+            let m = motif::metrics::evaluate(original, &out);
+            let p = m.patch;
+            let values = [p.coverage, p.global_diversity, p.local_diversity].map(|v| v.unwrap_or(f64::NAN));
+            for (s, v) in sums.iter_mut().zip(values.into_iter().chain([m.foot_skating, m.speed_ratio, m.root_drift])) {
+                *s += v / seeds as f64;
+            }
         }
+        rows.push(format!(
+            "{ratio}×: coverage {:.1}%, global/local diversity {:.2}/{:.2}, foot skate {:.3}, speed ratio {:.3}, root drift {:.3}",
+            sums[0] * 100.0,
+            sums[1],
+            sums[2],
+            sums[3],
+            sums[4],
+            sums[5]
+        ));
     }
-    format!("coverage {:.1}%, global diversity {:.2}, local diversity {:.2}", sums[0] * 100.0, sums[1], sums[2])
+    rows.join("; ")
 }
 
-/// `tune hidden=64,128,128 iterations=150 critic=2 lr=1e-4 [clip=FILE]`: one training and its quality.
+/// `tune [preset=balanced] hidden=64,128,128 iterations=150 critic=2 lr=1e-4 [clip=FILE]`: one
+/// training and its quality.
 fn tune(args: &[String]) {
     let mut config = Config::preset(Preset::Fast);
     let mut clip = "cmu_12_01_walk_pybvh.bvh".to_string();
     for arg in args {
         let (key, value) = arg.split_once('=').expect("key=value");
         match key {
+            "preset" => config = Config::preset(Preset::parse(value).expect("fast, balanced or quality")),
             "hidden" => config.hidden = value.split(',').map(|v| v.parse().unwrap()).collect(),
             "iterations" => config.iterations = value.parse().unwrap(),
             "critic" => config.critic_steps = value.parse().unwrap(),
@@ -100,7 +117,7 @@ fn tune(args: &[String]) {
         config.critic_steps,
         config.learning_rate,
         reconstruction_rmse(&model, &flex),
-        quality(&model, &motion, 3)
+        quality(&model, &motion, 8)
     );
 }
 
@@ -142,11 +159,11 @@ fn main() {
         let prepared = Prepared::new(&original, FeatureOptions::default()).unwrap();
         let (model, wall, cpu) = full_training(&prepared, Config::preset(Preset::Balanced), &flex);
         println!(
-            "balanced training on flex, {clip} ({} frames at 30 fps): {wall:.1} s wall, {cpu:.1} s CPU; reconstruction RMSE {:.4} (normalised; level-0 amplitude {:.3}); 2x: {}",
+            "balanced training on flex, {clip} ({} frames at 30 fps): {wall:.1} s wall, {cpu:.1} s CPU; reconstruction RMSE {:.4} (normalised; level-0 amplitude {:.3}); {}",
             prepared.features.frames,
             reconstruction_rmse(&model, &flex),
             model.gan.amplitudes[0],
-            quality(&model, &original, 5)
+            quality(&model, &original, 8)
         );
         let frames = 1000;
         let start = Instant::now();

@@ -5,7 +5,9 @@
 use std::fmt;
 
 pub const MAGIC: &[u8; 8] = b"MOTIFGAN";
-pub const VERSION: u32 = 1;
+/// 2: noise maps are one row repeated on every channel (version-1 models were trained on
+/// independent per-channel noise and would sample collapsed motion from the new noise).
+pub const VERSION: u32 = 2;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {

@@ -302,6 +302,7 @@ mod tests {
     use crate::gan::test_clip::walk;
     use crate::gan::contact::ContactLoss;
     use crate::gan::nets::{read, upload};
+    use crate::gan::bytes::VERSION;
     use crate::gan::{Config, Preset, Trainer, pyramid};
 
     pub fn tiny_config() -> Config {
@@ -358,7 +359,7 @@ mod tests {
         assert!(matches!(Model::from_bytes(&bytes[..bytes.len() - 9]), Err(ModelError::Corrupt(_))));
         let mut newer = bytes.clone();
         newer[8] = 99;
-        assert_eq!(Model::from_bytes(&newer), Err(ModelError::Version { found: 99, expected: 1 }));
+        assert_eq!(Model::from_bytes(&newer), Err(ModelError::Version { found: 99, expected: VERSION }));
     }
 
     #[test]

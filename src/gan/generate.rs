@@ -26,7 +26,7 @@ impl Gan {
         }
         let targets = pyramid::target_lengths(&self.lengths, frames);
         let start = keep_structure.min(self.generators.len() - 1);
-        let noise = Rng::new(seed).normals(self.channels * targets[start]);
+        let noise = Rng::new(seed).noise_map(self.channels, targets[start]);
         self.synthesise(device, &targets, start, &noise).await
     }
 
@@ -57,5 +57,50 @@ impl Gan {
             out = pyramid::resample(&out, c, reached, frames);
         }
         Ok(self.norm.invert(&pyramid::to_frame_major(&out, frames, c)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::gan::{Config, Preset, TrainData, Trainer, pyramid};
+    use burn::prelude::Device;
+
+    /// A clip of many smooth channels: enough input noise dimensions for a generator to memorise
+    /// its reconstruction noise if every channel draws its own.
+    fn waves(frames: usize, channels: usize) -> TrainData {
+        let data = (0..frames)
+            .flat_map(|t| (0..channels).map(move |c| (t as f32 * (0.15 + 0.04 * c as f32) + c as f32).sin()))
+            .collect();
+        TrainData { frames, channels, data, contact: None }
+    }
+
+    #[test]
+    fn samples_from_fresh_noise_keep_the_originals_motion() {
+        // Regression: with independent noise per channel the coarsest generator learnt z* → clip
+        // and mapped any other noise to nearly the mean pose, so samples barely moved.
+        let device = Device::flex();
+        let (frames, channels) = (60, 32);
+        let config = Config { hidden: vec![32, 32, 32], iterations: 100, coarsest_ratio: 0.4, ..Config::preset(Preset::Fast) };
+        let mut trainer = Trainer::new(waves(frames, channels), config, &device).unwrap();
+        while trainer.progress().level < 1 {
+            pollster::block_on(trainer.step(20)).unwrap();
+        }
+        let gan = trainer.trained_so_far().unwrap();
+        let step_rms = |v: &[f32]| {
+            let v = gan.norm.apply(v);
+            let steps: Vec<f32> = (channels..v.len()).map(|i| v[i] - v[i - channels]).collect();
+            (steps.iter().map(|d| d * d).sum::<f32>() / steps.len() as f32).sqrt()
+        };
+        // What a perfect coarsest level gives: the clip brought down to its length and back up.
+        let coarse = gan.lengths[0];
+        let cm = pyramid::to_channel_major(&waves(frames, channels).data, frames, channels);
+        let round_trip = pyramid::resample(&pyramid::resample(&cm, channels, frames, coarse), channels, coarse, frames);
+        let original = step_rms(&pyramid::to_frame_major(&round_trip, frames, channels));
+        let mut ratio = 0.0;
+        for seed in 0..6 {
+            let out = pollster::block_on(gan.generate_features(&device, frames, 100 + seed, 0)).unwrap();
+            ratio += step_rms(&out) / original / 6.0;
+        }
+        assert!(ratio > 0.6, "samples move at {ratio:.2} of the original's frame-to-frame change");
     }
 }

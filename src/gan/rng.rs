@@ -8,6 +8,11 @@ pub trait Draws {
     fn normals(&mut self, n: usize) -> Vec<f32>;
     /// Uniform in [0, 1).
     fn unit(&mut self) -> f32;
+    /// A `channels × frames` noise map (channel-major): one row of `frames` normals repeated
+    /// on every channel, as GANimator draws it.
+    fn noise_map(&mut self, channels: usize, frames: usize) -> Vec<f32> {
+        self.normals(frames).repeat(channels)
+    }
 }
 
 impl Draws for Rng {

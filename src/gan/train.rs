@@ -166,7 +166,7 @@ impl Trainer {
         let levels = pyramid::build_levels(&normalised, channels, &lengths);
         let amplitudes = pyramid::amplitudes(&levels, channels);
         let rng = Rng::new(config.seed);
-        let z_star = stream(config.seed, u64::MAX).normals(channels * lengths[0]);
+        let z_star = stream(config.seed, u64::MAX).noise_map(channels, lengths[0]);
         let pool = vec![];
         Ok(Trainer {
             device: device.clone().autodiff(),
@@ -337,7 +337,7 @@ impl Trainer {
         rng: &mut Rng,
     ) -> Tensor<1> {
         let [_, channels, frames] = run.real.dims();
-        let noise = upload(&scaled(&rng.normals(channels * frames), amplitudes[run.level]), channels, frames, device);
+        let noise = upload(&scaled(&rng.noise_map(channels, frames), amplitudes[run.level]), channels, frames, device);
         let prev = (!pool.is_empty()).then(|| pool[rng.below(pool.len())].clone());
         let fake = residual(&run.g, noise, prev);
         let fake_const = fake.clone().detach();
@@ -435,7 +435,7 @@ impl Trainer {
         let amp = self.amplitudes[level];
         let mut pool = Vec::with_capacity(self.config.pool);
         for i in 0..self.config.pool {
-            let noise = upload(&scaled(&self.rng.normals(self.channels * from), amp), self.channels, from, &self.device);
+            let noise = upload(&scaled(&self.rng.noise_map(self.channels, from), amp), self.channels, from, &self.device);
             let prev = self.pool.get(i % self.pool.len().max(1)).cloned();
             pool.push(up.apply(residual(&g, noise, prev).detach()));
         }
