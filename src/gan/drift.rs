@@ -1,5 +1,8 @@
 //! Root-drift control: keeps a generated root path within the original's spatial range.
 
+/// Positions tried when sliding a range along one axis.
+const SHIFT_STEPS: usize = 32;
+
 /// Root path (x, z) from per-frame displacements at channels `root` of `frames × channels` data.
 fn root_path(data: &[f32], channels: usize, root: [usize; 2]) -> Vec<[f32; 2]> {
     let mut p = [0f32; 2];
@@ -14,8 +17,10 @@ fn root_path(data: &[f32], channels: usize, root: [usize; 2]) -> Vec<[f32; 2]> {
 
 /// Pulls a generated root path back into the original's range: the range is the original's
 /// extent, stretched along its net travel in proportion to the output's length (a walk may go
-/// further, a dance in place may not wander off). The overflow is smoothed over about a second
-/// and subtracted, a few times, so the correction never jerks.
+/// further, a dance in place may not wander off). The range may slide to wherever the generated
+/// path is, as long as it holds the start: only a path wider than the original is corrected, so
+/// a dance that starts its moves elsewhere in the room keeps its full size. The overflow is
+/// smoothed over about a second and subtracted, a few times, so the correction never jerks.
 pub fn keep_root_in_range(data: &mut [f32], channels: usize, root: [usize; 2], original: &[f32]) {
     let frames = data.len() / channels;
     let reference = root_path(original, channels, root);
@@ -29,6 +34,29 @@ pub fn keep_root_in_range(data: &mut [f32], channels: usize, root: [usize; 2], o
             // A hair of slack so rounding in the running sum never counts as drift.
             let slack = 1e-3 * (hi - lo).max(1e-3);
             (lo + extra.min(0.0) - slack, hi + extra.max(0.0) + slack)
+        })
+        .collect();
+    // Slide each range to the shift nearest 0 that holds the whole path or, for a path too wide
+    // for it, to the one with the least overflow (from a grid); either way it still holds the
+    // start (0), which no correction can move.
+    let path = root_path(data, channels, root);
+    let range: Vec<(f32, f32)> = range
+        .iter()
+        .enumerate()
+        .map(|(a, &(lo, hi))| {
+            let low = path.iter().map(|p| p[a]).fold(f32::INFINITY, f32::min);
+            let high = path.iter().map(|p| p[a]).fold(f32::NEG_INFINITY, f32::max);
+            let (need, allow) = (high - hi, low - lo);
+            let shift = if need <= allow {
+                0f32.clamp(need, allow)
+            } else {
+                let overflow = |d: f32| path.iter().map(|p| (p[a] - p[a].clamp(lo + d, hi + d)).abs()).sum::<f32>();
+                (0..=SHIFT_STEPS)
+                    .map(|k| -hi + (hi - lo) * k as f32 / SHIFT_STEPS as f32)
+                    .min_by(|&x, &y| overflow(x).total_cmp(&overflow(y)))
+                    .unwrap_or(0.0)
+            };
+            (lo + shift, hi + shift)
         })
         .collect();
     let window = 15.min(frames / 4).max(1);
@@ -80,10 +108,26 @@ mod tests {
         assert!(before.iter().any(|p| p[0] > 5.0));
         keep_root_in_range(&mut generated, 3, [0, 2], &original);
         let after = root_path(&generated, 3, [0, 2]);
-        let max_x = after.iter().map(|p| p[0]).fold(f32::MIN, f32::max);
-        assert!(max_x < 1.5, "still drifts to x = {max_x}");
+        let extent = |path: &[[f32; 2]]| {
+            let (lo, hi) = path.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| (lo.min(p[0]), hi.max(p[0])));
+            hi - lo
+        };
+        let (wide, allowed) = (extent(&after), extent(&root_path(&original, 3, [0, 2])));
+        // It wandered over five times the original's width; now it sways within about twice
+        // it (the correction is smoothed over a second, slower than this circle's swing).
+        assert!(extent(&before) > 5.0 * allowed && wide < 2.5 * allowed, "still spans {wide} along x against {allowed}");
         // Smooth: no step grows by more than a fraction of the original's.
         assert!(generated.chunks(3).all(|r| r[0].abs() < 0.3));
+    }
+
+    #[test]
+    fn a_dance_starting_elsewhere_in_its_range_is_left_alone() {
+        // The original circles to one side of its start, the generated one to the other side.
+        let original = with_steps(|t| { let a = t as f32 * 0.1; (-a.sin() * 0.1, a.cos() * 0.1) }, 100);
+        let mut generated = with_steps(|t| { let a = t as f32 * 0.1; (a.sin() * 0.1, a.cos() * 0.1) }, 200);
+        let kept = generated.clone();
+        keep_root_in_range(&mut generated, 3, [0, 2], &original);
+        assert_eq!(generated, kept);
     }
 
     #[test]
