@@ -3,6 +3,7 @@
 
 use burn::prelude::Device;
 use burn::tensor::wgpu::wgpu;
+use wasm_bindgen::JsCast;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -39,7 +40,10 @@ pub async fn acquire() -> Compute {
     match Device::wgpu_options().init_with_setup_async().await {
         Ok((device, setup)) => {
             let info = setup.adapter.get_info();
-            let name = if info.name.is_empty() { "unnamed adapter".to_string() } else { info.name.clone() };
+            let name = match info.name.is_empty() {
+                true => adapter_name().await.unwrap_or_else(|| "unnamed adapter".into()),
+                false => info.name.clone(),
+            };
             let fallback = if info.device_type == wgpu::DeviceType::Cpu { " (software fallback adapter)" } else { "" };
             let lost = Arc::<AtomicBool>::default();
             let flag = lost.clone();
@@ -55,10 +59,30 @@ pub async fn acquire() -> Compute {
     }
 }
 
+/// The adapter's name from the browser's `GPUAdapterInfo`, which wgpu leaves out: its description,
+/// else vendor and architecture ("google swiftshader"), as much as the browser reveals.
+async fn adapter_name() -> Option<String> {
+    let gpu = property(&property(&js_sys::global(), "navigator")?, "gpu")?;
+    let request = property(&gpu, "requestAdapter")?.dyn_into::<js_sys::Function>().ok()?;
+    let promise = request.call0(&gpu).ok()?.dyn_into::<js_sys::Promise>().ok()?;
+    let adapter = wasm_bindgen_futures::JsFuture::from(promise).await.ok()?;
+    let info = property(&adapter, "info")?;
+    let field = |key| property(&info, key).and_then(|v| v.as_string()).unwrap_or_default();
+    let description = field("description");
+    let name = match description.is_empty() {
+        true => format!("{} {}", field("vendor"), field("architecture")).trim().to_string(),
+        false => description,
+    };
+    (!name.is_empty()).then_some(name)
+}
+
 /// `navigator.gpu`, looked up on whatever global this runs in (it runs in the engine worker).
 fn has_webgpu() -> bool {
-    let get = |object: &wasm_bindgen::JsValue, key: &str| js_sys::Reflect::get(object, &key.into()).ok();
-    get(&js_sys::global(), "navigator")
-        .and_then(|navigator| get(&navigator, "gpu"))
+    property(&js_sys::global(), "navigator")
+        .and_then(|navigator| property(&navigator, "gpu"))
         .is_some_and(|gpu| !gpu.is_undefined() && !gpu.is_null())
+}
+
+fn property(object: &wasm_bindgen::JsValue, key: &str) -> Option<wasm_bindgen::JsValue> {
+    js_sys::Reflect::get(object, &key.into()).ok()
 }

@@ -7,25 +7,19 @@ use crate::motion::Motion;
 use crate::motion::features::FeatureOptions;
 use burn::prelude::Device;
 
-/// Preset ids and what the menu says. `test` exists so the browser tests (and a curious class)
-/// can run the whole pipeline in seconds; it is not meant to look good.
-pub const PRESETS: &[(&str, &str)] = &[
-    ("fast", "fast"),
-    ("balanced", "balanced"),
-    ("quality", "quality (slow)"),
-    ("test", "tiny test (seconds, rough)"),
-];
-
-pub fn preset_label(id: &str) -> Option<&'static str> {
-    PRESETS.iter().find(|(p, _)| *p == id).map(|(_, label)| *label)
+/// What the preset menu says. `tiny` lets the browser tests (and a curious class) run the whole
+/// pipeline in seconds; it is not meant to look good.
+pub fn preset_label(preset: Preset) -> &'static str {
+    match preset {
+        Preset::Fast => "fast",
+        Preset::Balanced => "balanced",
+        Preset::Quality => "quality (slow)",
+        Preset::Tiny => "tiny test (seconds, rough)",
+    }
 }
 
 fn config(preset: &str) -> Result<Config, String> {
-    match Preset::parse(preset) {
-        Some(preset) => Ok(Config::preset(preset)),
-        None if preset == "test" => Ok(Config { hidden: vec![16, 16], iterations: 4, ..Config::preset(Preset::Fast) }),
-        None => Err(format!("unknown preset `{preset}`")),
-    }
+    Preset::parse(preset).map(Config::preset).ok_or_else(|| format!("unknown preset `{preset}`"))
 }
 
 /// Where training stands, for the progress bar and the loss plot.
@@ -57,8 +51,8 @@ impl Training {
     }
 
     /// One iteration: the smallest unit of work the trainer has.
-    pub async fn step(&mut self) -> Result<Status, String> {
-        let p = self.trainer.step(1).await.map_err(|e| e.to_string())?;
+    pub async fn step(&mut self) -> Result<Status, gan::TrainError> {
+        let p = self.trainer.step(1).await?;
         let loss = (p.losses != self.last_losses).then(|| plot::Point {
             level: p.level.min(p.levels.saturating_sub(1)),
             reconstruction: p.losses.reconstruction,
@@ -75,6 +69,16 @@ impl Training {
             loss,
             done: p.done,
         })
+    }
+
+    /// The level being trained (0 = coarsest).
+    pub fn level(&self) -> usize {
+        self.trainer.progress().level
+    }
+
+    /// The same training on another device: trained levels carry over, the current one restarts.
+    pub fn continue_on(self, device: &Device) -> Training {
+        Training { trainer: self.trainer.continue_on(device), ..self }
     }
 
     /// The model from the levels trained so far (all of them when training ran to the end).

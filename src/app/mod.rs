@@ -146,7 +146,7 @@ impl Component for App {
             preset: shared
                 .preset
                 .clone()
-                .filter(|p| engine::preset_label(p).is_some())
+                .filter(|p| crate::gan::Preset::parse(p).is_some())
                 .unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),

@@ -3,6 +3,7 @@
 
 use super::length::{MAX_RATIO, MIN_RATIO, Target, Unit};
 use super::{App, Msg, Training, engine};
+use crate::gan::Preset;
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
 
@@ -79,8 +80,10 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
             <div class="row">
                 <label for="preset">{"Preset"}</label>
                 <select id="preset" onchange={onpreset} disabled={running}>
-                    { for engine::PRESETS.iter().map(|(id, label)| html! {
-                        <option value={*id} selected={app.preset == *id}>{*label}</option>
+                    { for Preset::ALL.into_iter().map(|preset| html! {
+                        <option value={preset.name()} selected={app.preset == preset.name()}>
+                            { engine::preset_label(preset) }
+                        </option>
                     }) }
                 </select>
             </div>

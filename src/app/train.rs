@@ -4,6 +4,7 @@
 use super::compute::Compute;
 use super::dom;
 use super::engine::{Model, Status, Training};
+use crate::gan::TrainError;
 use crate::motion::Motion;
 use std::cell::Cell;
 
@@ -13,50 +14,59 @@ const SLICE_MS: f64 = 50.0;
 /// Progress goes to the page at most this often (ms).
 const REPORT_MS: f64 = 100.0;
 
-/// Training ended: finished, cancelled, or cut short by the GPU going away.
+/// What the loop tells the worker as it goes.
+pub enum Event {
+    Progress(Status),
+    /// The GPU went away and training moved to this device.
+    Moved(Compute),
+}
+
+/// Training ended: finished or cancelled.
 pub struct Finished {
     pub model: Model,
     pub note: String,
-    /// The GPU is gone: generate on the CPU from now on.
-    pub gpu_lost: bool,
 }
 
-/// Trains `motion` with `preset` on `compute`, calling `report` as it goes.
+/// Trains `motion` with `preset` on `compute`, calling `report` as it goes. When the GPU is lost,
+/// training goes on on the CPU from the levels trained so far.
 pub async fn run(
     motion: &Motion,
     preset: &str,
     compute: &Compute,
     cancel: &Cell<bool>,
-    report: impl Fn(Status),
+    report: impl Fn(Event),
 ) -> Result<Finished, String> {
+    let mut compute = compute.clone();
     let mut training = Training::start(motion, preset, &compute.device)?;
     let mut slice_start = dom::now_ms();
     let mut last_report = f64::MIN;
-    let mut note = String::from("trained");
-    let mut gpu_lost = false;
+    let mut moved = None;
     loop {
         if cancel.get() {
-            note = "cancelled: the levels trained so far are used".into();
             break;
         }
-        if compute.is_lost() {
-            note = "the GPU device was lost: generating on the CPU with the levels trained so far".into();
-            gpu_lost = true;
-            break;
-        }
-        let status = match training.step().await {
+        let step = match compute.is_lost() {
+            true => Err(TrainError::Device("the device was lost".into())),
+            false => training.step().await,
+        };
+        let status = match step {
             Ok(status) => status,
-            Err(error) if !compute.gpu => return Err(error),
-            Err(error) => {
-                note = format!("the GPU failed ({error}): generating on the CPU with the levels trained so far");
-                gpu_lost = true;
-                break;
+            Err(TrainError::Device(error)) if compute.gpu => {
+                let level = training.level();
+                compute = Compute::cpu("the GPU device was lost");
+                training = training.continue_on(&compute.device);
+                // wgpu's message runs to many lines of causes; the first says what happened.
+                let error = error.lines().next().unwrap_or_default().to_string();
+                moved = Some(format!("the GPU was lost during level {} ({error}); training went on on the CPU", level + 1));
+                report(Event::Moved(compute.clone()));
+                continue;
             }
+            Err(error) => return Err(error.to_string()),
         };
         let now = dom::now_ms();
         if status.done || status.loss.is_some() || now - last_report >= REPORT_MS {
             last_report = now;
-            report(status.clone());
+            report(Event::Progress(status.clone()));
         }
         if status.done {
             break;
@@ -66,5 +76,8 @@ pub async fn run(
             slice_start = dom::now_ms();
         }
     }
-    training.finish().map(|model| Finished { model, note, gpu_lost })
+    let cancelled = cancel.get().then(|| "cancelled: the levels trained so far are used".to_string());
+    let note = [moved, cancelled].into_iter().flatten().collect::<Vec<_>>().join("; ");
+    let note = if note.is_empty() { "trained".into() } else { note };
+    training.finish().map(|model| Finished { model, note })
 }

@@ -12,7 +12,7 @@ use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::closure::Closure;
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+use web_sys::{HtmlCanvasElement, OffscreenCanvas, OffscreenCanvasRenderingContext2d as Context2d};
 
 /// One clip ready to draw: world positions for every frame, and which feet are planted.
 pub struct Track {
@@ -168,8 +168,12 @@ const DARK: Theme = Theme {
 };
 
 pub struct Viewer {
+    /// The element on the page: its size and its mouse events.
     canvas: HtmlCanvasElement,
-    context: CanvasRenderingContext2d,
+    /// What is drawn on. Frames of an offscreen canvas go to the compositor on their own, without
+    /// a main-thread commit; such commits wait on a busy GPU process (WebGPU training) for tens of ms.
+    surface: OffscreenCanvas,
+    context: Context2d,
     tracks: Vec<Track>,
     pub layout: Layout,
     pub player: Player,
@@ -189,13 +193,15 @@ pub struct Viewer {
 
 impl Viewer {
     pub fn new(canvas: HtmlCanvasElement) -> Result<Viewer, String> {
-        let context = canvas
+        let surface = canvas.transfer_control_to_offscreen().map_err(|e| dom::js_error(&e))?;
+        let context = surface
             .get_context_with_context_options("2d", &dom::software_canvas())
             .map_err(|e| dom::js_error(&e))?
             .ok_or("this browser has no 2D canvas")?
-            .unchecked_into::<CanvasRenderingContext2d>();
+            .unchecked_into::<Context2d>();
         Ok(Viewer {
             canvas,
+            surface,
             context,
             tracks: Vec::new(),
             layout: Layout::SideBySide,
@@ -365,9 +371,9 @@ impl Viewer {
         let ratio = dom::window().device_pixel_ratio();
         let (css_w, css_h) = (self.canvas.client_width().max(1), self.canvas.client_height().max(1));
         let (width, height) = ((css_w as f64 * ratio) as u32, (css_h as f64 * ratio) as u32);
-        if self.canvas.width() != width || self.canvas.height() != height {
-            self.canvas.set_width(width);
-            self.canvas.set_height(height);
+        if self.surface.width() != width || self.surface.height() != height {
+            self.surface.set_width(width);
+            self.surface.set_height(height);
         }
         let theme = if dom::prefers_dark() { &DARK } else { &LIGHT };
         let c = &self.context;
@@ -508,7 +514,7 @@ impl View {
         Some((self.x0 + (x as f64 + 1.0) * 0.5 * self.w, self.y0 + (1.0 - y as f64) * 0.5 * self.h))
     }
 
-    fn segment(&self, c: &CanvasRenderingContext2d, a: Vec3, b: Vec3) {
+    fn segment(&self, c: &Context2d, a: Vec3, b: Vec3) {
         if let (Some(a), Some(b)) = (self.project(a), self.project(b)) {
             c.move_to(a.0, a.1);
             c.line_to(b.0, b.1);

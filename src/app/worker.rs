@@ -70,18 +70,17 @@ fn handle(state: &Shared, request: Request) {
             state.borrow_mut().cancel = cancel.clone();
             let state = state.clone();
             spawn_local(async move {
-                let done =
-                    train::run(&motion, &preset, &compute, &cancel, |status| post(Reply::Progress(status))).await;
-                match done {
+                let report = |event| match event {
+                    train::Event::Progress(status) => post(Reply::Progress(status)),
+                    train::Event::Moved(cpu) => {
+                        post(Reply::Device { label: cpu.label.clone() });
+                        state.borrow_mut().compute = Some(cpu);
+                    }
+                };
+                match train::run(&motion, &preset, &compute, &cancel, report).await {
                     Ok(finished) => {
-                        let mut state = state.borrow_mut();
-                        if finished.gpu_lost {
-                            let cpu = Compute::cpu("the GPU device was lost");
-                            post(Reply::Device { label: cpu.label.clone() });
-                            state.compute = Some(cpu);
-                        }
                         post(Reply::Trained { levels: finished.model.levels(), note: finished.note });
-                        state.model = Some(Rc::new(finished.model));
+                        state.borrow_mut().model = Some(Rc::new(finished.model));
                     }
                     Err(message) => fail(message),
                 }

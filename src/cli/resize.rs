@@ -77,7 +77,10 @@ fn parse_method(name: &str) -> Result<ResizeMethod, String> {
 }
 
 fn parse_preset(name: &str) -> Result<Preset, String> {
-    Preset::parse(name).ok_or_else(|| format!("unknown preset {name:?} (fast, balanced, quality)"))
+    Preset::parse(name).ok_or_else(|| {
+        let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+        format!("unknown preset {name:?} ({})", names.join(", "))
+    })
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {

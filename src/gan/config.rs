@@ -1,4 +1,4 @@
-//! Training settings and the three presets.
+//! Training settings and the presets.
 
 use std::fmt;
 
@@ -7,16 +7,16 @@ pub enum Preset {
     Fast,
     Balanced,
     Quality,
+    /// A few iterations of a narrow network: the whole pipeline in seconds, for tests and a first
+    /// look on a slow device. Rough by design.
+    Tiny,
 }
 
 impl Preset {
+    pub const ALL: [Preset; 4] = [Preset::Fast, Preset::Balanced, Preset::Quality, Preset::Tiny];
+
     pub fn parse(name: &str) -> Option<Preset> {
-        match name {
-            "fast" => Some(Preset::Fast),
-            "balanced" => Some(Preset::Balanced),
-            "quality" => Some(Preset::Quality),
-            _ => None,
-        }
+        Preset::ALL.into_iter().find(|p| p.name() == name)
     }
 
     pub fn name(self) -> &'static str {
@@ -24,6 +24,7 @@ impl Preset {
             Preset::Fast => "fast",
             Preset::Balanced => "balanced",
             Preset::Quality => "quality",
+            Preset::Tiny => "tiny",
         }
     }
 }
@@ -71,6 +72,7 @@ impl Config {
             Preset::Fast => (vec![64, 128, 128], 50, 1, 5e-4),
             Preset::Balanced => (vec![64, 128, 128], 100, 1, 5e-4),
             Preset::Quality => (vec![128, 256, 256], 300, 2, 2e-4),
+            Preset::Tiny => (vec![16, 16], 4, 1, 5e-4),
         };
         Config {
             hidden,

@@ -421,26 +421,49 @@ impl Trainer {
         let weights = LevelWeights(g.values_async().await.map_err(TrainError::Device)?);
         self.last_critic = Some(LevelWeights(run.d.values_async().await.map_err(TrainError::Device)?));
         self.trained.push(weights);
+        self.advance_inputs(&g, level);
+        Ok(())
+    }
+
+    /// The next level's inputs from trained level `level`'s generator: the reconstruction of
+    /// z* and a fresh pool of samples, both brought up to the next level's length.
+    fn advance_inputs(&mut self, g: &Net, level: usize) {
         if level + 1 == self.lengths.len() {
             self.pool.clear();
             self.rec_input = None;
-            return Ok(());
+            return;
         }
         let (from, to) = (self.lengths[level], self.lengths[level + 1]);
         let up = Upsampler::new(from, to, &self.device);
-        let zeros = Tensor::zeros([1, self.channels, from], &self.device);
-        let rec_prev = (level > 0).then(|| run.rec_noise.clone());
-        let rec_in = if level > 0 { zeros } else { run.rec_noise.clone() };
-        self.rec_input = Some(up.apply(residual(&g, rec_in, rec_prev).detach()));
+        let rec = match self.rec_input.take() {
+            Some(prev) => residual(g, Tensor::zeros([1, self.channels, from], &self.device), Some(prev)),
+            None => residual(g, upload(&scaled(&self.z_star, self.amplitudes[0]), self.channels, from, &self.device), None),
+        };
+        self.rec_input = Some(up.apply(rec.detach()));
         let amp = self.amplitudes[level];
         let mut pool = Vec::with_capacity(self.config.pool);
         for i in 0..self.config.pool {
             let noise = upload(&scaled(&self.rng.normals(self.channels * from), amp), self.channels, from, &self.device);
             let prev = self.pool.get(i % self.pool.len().max(1)).cloned();
-            pool.push(up.apply(residual(&g, noise, prev).detach()));
+            pool.push(up.apply(residual(g, noise, prev).detach()));
         }
         self.pool = pool;
-        Ok(())
+    }
+
+    /// The same training moved to `device`, e.g. the CPU after the GPU was lost. The trained
+    /// levels are host data and carry over; the level in progress lived on the old device and
+    /// starts again.
+    pub fn continue_on(mut self, device: &Device) -> Trainer {
+        self.device = device.clone().autodiff();
+        self.run = None;
+        self.rec_input = None;
+        self.pool.clear();
+        let widths = self.widths(self.channels);
+        for level in 0..self.trained.len() {
+            let g = Net::from_values(&self.trained[level].0, &widths, &self.device).no_grad();
+            self.advance_inputs(&g, level);
+        }
+        self
     }
 }
 
@@ -539,6 +562,29 @@ mod tests {
         assert_eq!(partial.generators.len(), 2);
         let out = pollster::block_on(partial.generate_features(&device, 70, 1, 0)).unwrap();
         assert_eq!(out.len(), 70 * 6);
+        assert!(out.iter().all(|v| v.is_finite()));
+    }
+
+    #[test]
+    fn continuing_on_another_device_keeps_trained_levels() {
+        let device = Device::flex();
+        let config = Config { iterations: 10, ..tiny_config() };
+        let mut t = Trainer::new(synthetic(48), config, &device).unwrap();
+        pollster::block_on(t.step(25)).unwrap();
+        let values = |x: &Option<Tensor<3>>| x.clone().unwrap().into_data().try_to_vec::<f32>().unwrap();
+        let rec = values(&t.rec_input);
+        // The level in progress starts again; the next level's inputs are rebuilt from the weights.
+        let mut t = t.continue_on(&Device::flex());
+        let p = t.progress();
+        assert_eq!((p.level, p.iteration, t.trained.len(), t.pool.len()), (2, 0, 2, t.config.pool));
+        let moved = values(&t.rec_input);
+        assert!(rec.iter().zip(&moved).all(|(a, b)| (a - b).abs() < 1e-5), "reconstruction input changed");
+        while !t.is_done() {
+            pollster::block_on(t.step(10)).unwrap();
+        }
+        let gan = t.finish().unwrap();
+        assert_eq!(gan.generators.len(), gan.lengths.len());
+        let out = pollster::block_on(gan.generate_features(&device, 60, 3, 0)).unwrap();
         assert!(out.iter().all(|v| v.is_finite()));
     }
 

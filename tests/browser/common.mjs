@@ -2,7 +2,7 @@
 // servers, artifacts, and Motif's own reader for downloaded files.
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, unlinkSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { startServers } from './server.mjs';
@@ -80,24 +80,50 @@ export function inspectFrames(path) {
   return Number(match[1]);
 }
 
-/** Sets the target length in frames, trains with the test preset, and waits until trained. */
-export async function train(page, frames) {
+/** Sets the target length in frames, trains with the tiny preset while the clip plays, and waits
+ * until trained. Returns the training window and the main thread's tasks during it. */
+export async function train(page, frames, { during } = {}) {
   await page.selectOption('#length-unit', 'frames');
   await page.fill('#length-value', String(frames));
-  await page.selectOption('#preset', 'test');
+  await page.selectOption('#preset', 'tiny');
   await page.waitForFunction(() => !document.querySelector('#train').disabled); // the worker found its device
-  // Playback paused: with SwiftShader, WebGPU compute and the page's compositing share the CPU-bound
-  // GPU process, so animation frames stretch past 50 ms whatever the page does. Paused, the long-task
-  // check sees the app's own main-thread work while training (progress, plot, panels).
-  if ((await page.textContent('#play')) === 'Pause') await page.keyboard.press(' ');
+  if ((await page.textContent('#play')) !== 'Pause') await page.keyboard.press(' ');
+  const browser = page.context().browser();
+  const trace = join(ARTIFACTS, `trace-${Date.now()}.json`);
+  await browser.startTracing(page, { path: trace, categories: ['disabled-by-default-devtools.timeline'] });
   const start = await page.evaluate(() => performance.now());
   await page.click('#train');
   await page.waitForSelector('#progress', { timeout: 30_000 });
+  await during?.();
   await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, {
     timeout: TRAIN_TIMEOUT,
   });
   const end = await page.evaluate(() => performance.now());
-  return { start, end };
+  await browser.stopTracing();
+  const tasks = mainThreadTasks(JSON.parse(readFileSync(trace, 'utf8')));
+  unlinkSync(trace);
+  return { start, end, tasks };
+}
+
+/** The renderer main thread's tasks from a Chromium trace: wall and CPU milliseconds of each. */
+function mainThreadTasks(trace) {
+  const events = trace.traceEvents ?? trace;
+  const main = new Set(events.filter((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain').map((e) => `${e.pid}:${e.tid}`));
+  return events
+    .filter((e) => e.ph === 'X' && e.name === 'RunTask' && main.has(`${e.pid}:${e.tid}`))
+    .map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
+}
+
+/** How the page's main thread did while training: long tasks as the page saw them (≥ 50 ms wall,
+ * PerformanceObserver) and the most CPU time any one task took (its own work, whatever the load). */
+export async function responsiveness(page, span) {
+  const seen = await page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e), [span.start, span.end]);
+  return {
+    longTasks: seen.length,
+    longestWall: Math.max(0, ...seen.map((t) => t.duration)),
+    longestCpu: Math.max(0, ...span.tasks.map((t) => t.cpu)),
+    tasks: span.tasks.length,
+  };
 }
 
 /** Clicks Download and saves the file under test-artifacts; returns its path. */
@@ -106,11 +132,6 @@ export async function download(page, name) {
   const path = join(ARTIFACTS, name);
   await file.saveAs(path);
   return { path, suggested: file.suggestedFilename() };
-}
-
-/** Long tasks (≥ 50 ms, as Chromium reports them) that started inside [start, end]. */
-export async function longTasks(page, { start, end }) {
-  return page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e), [start, end]);
 }
 
 /** Generates with `seed` (after training's automatic first result) and waits for that result. */

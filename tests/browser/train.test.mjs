@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
   CLIP, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, train, download, generate, inspectFrames,
-  longTasks,
+  responsiveness,
 } from './common.mjs';
 
 const TARGET = 110;
@@ -27,14 +27,17 @@ for (const webgpu of [true, false]) {
       console.log(`${name}: device line: ${device}`);
       if (webgpu) assert.match(device, /^WebGPU: /, 'SwiftShader adapter found');
       else assert.match(device, /CPU/, 'no WebGPU: the CPU path says so');
-      const window = await train(page, TARGET);
-      const tasks = await longTasks(page, window);
-      const longest = Math.max(0, ...tasks.map((t) => t.duration));
-      console.log(`${name}: training took ${((window.end - window.start) / 1000).toFixed(1)} s; main-thread long tasks (> 50 ms) during it: ${tasks.length}, longest ${longest.toFixed(0)} ms`);
+      const span = await train(page, TARGET);
+      const r = await responsiveness(page, span);
+      console.log(`${name}: training took ${((span.end - span.start) / 1000).toFixed(1)} s while the clip played; ` +
+        `main thread: ${r.tasks} tasks, most CPU in one ${r.longestCpu.toFixed(1)} ms; long tasks (≥ 50 ms wall) ${r.longTasks}, longest ${r.longestWall.toFixed(0)} ms`);
       await screenshot(page, `trained-${name}`);
-      // Training runs in a worker. On SwiftShader under CPU contention, frames of the page itself
-      // still stretch past 50 ms (the figure above is reported); a freeze of a second fails.
-      assert.ok(longest < 1000, `the page froze for ${longest} ms during training`);
+      // The page's own work per task is what it controls. Wall time also counts waiting for a
+      // core: on two cores, SwiftShader's CPU-bound GPU process and the training worker can keep
+      // the main thread off the CPU for tens of ms, so wall time only fails on a real freeze.
+      assert.ok(r.tasks > 0, 'the trace holds the main thread\'s tasks');
+      assert.ok(r.longestCpu < 50, `a main-thread task used ${r.longestCpu} ms of CPU during training`);
+      assert.ok(r.longestWall < 500, `the page froze for ${r.longestWall} ms during training`);
       await generate(page, 5);
       const { path, suggested } = await download(page, `result-${name}.bvh`);
       assert.equal(suggested, 'pybvh_bvh_example_mixed_orders-110f-seed5.bvh');
@@ -46,6 +49,30 @@ for (const webgpu of [true, false]) {
     }
   });
 }
+
+test('when the GPU process crashes mid-training, training goes on on the CPU', { skip: !haveShared && `../shared/bvh/${CLIP} absent: skipped` }, async () => {
+  const browser = await launch({ webgpu: true });
+  try {
+    const page = await openPage(browser, srv.app + '/');
+    await dropFile(page, CLIP, readShared(CLIP));
+    await page.waitForFunction((clip) => document.querySelector('#source').textContent.includes(clip), CLIP);
+    // A real device loss: Chromium's GPU process goes away, and every WebGPU device with it.
+    const crash = async () => {
+      await page.waitForFunction(() => document.querySelector('#progress')?.value > 0.05, null, { timeout: 120_000 });
+      const cdp = await browser.newBrowserCDPSession();
+      await cdp.send('Browser.crashGpuProcess');
+    };
+    await train(page, TARGET, { during: crash });
+    assert.match(await page.textContent('#device'), /^CPU .*GPU device was lost/);
+    assert.match(await page.textContent('#train-state'), /GPU was lost during level \d+ .*training went on on the CPU/);
+    await generate(page, 3);
+    const { path } = await download(page, 'result-gpu-lost.bvh');
+    assert.equal(inspectFrames(path), TARGET, 'the CPU finished the model and generated the target length');
+    await screenshot(page, 'gpu-lost');
+  } finally {
+    await browser.close();
+  }
+});
 
 test('a share link reproduces the same downloaded file', { skip: !haveShared && `../shared/bvh/${CLIP} absent: skipped` }, async () => {
   const browser = await launch({ webgpu: true });
