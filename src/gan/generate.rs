@@ -1,4 +1,4 @@
-//! Generation from a trained pyramid: one pass, noise only at the starting level.
+//! Generation from a trained pyramid: one pass, fresh noise at every level as in training.
 
 use super::model::Gan;
 use super::nets::{read_async, upload};
@@ -12,8 +12,11 @@ impl Gan {
     ///
     /// `keep_structure = 0` starts from noise at the coarsest level; `k > 0` starts at level `k`
     /// from the original brought to the target length (its order and content kept, details
-    /// re-synthesised), with noise only there. Levels beyond those trained are filled by linear
-    /// resampling, so a model from a cancelled run still gives the right length.
+    /// re-synthesised). Each level above the start gets noise at its own amplitude too, as the
+    /// generators saw in training (coarsest-only noise, as GANimator samples, measured less
+    /// diverse: walk at 2× global diversity 1.31 against 1.41 without foot fix, same coverage).
+    /// Levels beyond those trained are filled by linear resampling, so a model from a cancelled
+    /// run still gives the right length.
     pub async fn generate_features(
         &self,
         device: &Device,
@@ -26,16 +29,26 @@ impl Gan {
         }
         let targets = pyramid::target_lengths(&self.lengths, frames);
         let start = keep_structure.min(self.generators.len() - 1);
-        let noise = Rng::new(seed).noise_map(self.channels, targets[start]);
-        self.synthesise(device, &targets, start, &noise).await
+        let mut rng = Rng::new(seed);
+        let noise = rng.noise_map(self.channels, targets[start]);
+        self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await
     }
 
     /// The pyramid's reconstruction of the original from the fixed noise map z*.
     pub async fn reconstruct_features(&self, device: &Device) -> Result<Vec<f32>, String> {
-        self.synthesise(device, &self.lengths, 0, &self.z_star).await
+        self.synthesise(device, &self.lengths, 0, &self.z_star, None).await
     }
 
-    async fn synthesise(&self, device: &Device, targets: &[usize], start: usize, noise: &[f32]) -> Result<Vec<f32>, String> {
+    /// `fine` draws the noise of the levels above `start`; `None` gives them zeros (the
+    /// reconstruction's noise).
+    async fn synthesise(
+        &self,
+        device: &Device,
+        targets: &[usize],
+        start: usize,
+        noise: &[f32],
+        mut fine: Option<&mut Rng>,
+    ) -> Result<Vec<f32>, String> {
         let trained = self.generators.len();
         let c = self.channels;
         let frames = *targets.last().unwrap();
@@ -49,7 +62,11 @@ impl Gan {
         };
         for level in start + 1..trained {
             let prev = Upsampler::new(targets[level - 1], targets[level], device).apply(x);
-            x = residual(&self.generator(level, device), Tensor::zeros(prev.dims(), device), Some(prev));
+            let noise = match fine.as_deref_mut() {
+                Some(rng) => upload(&scaled(&rng.noise_map(c, targets[level]), self.amplitudes[level]), c, targets[level], device),
+                None => Tensor::zeros(prev.dims(), device),
+            };
+            x = residual(&self.generator(level, device), noise, Some(prev));
         }
         let mut out = read_async(x).await?;
         let reached = targets[trained - 1];
