@@ -62,13 +62,13 @@ pub struct Config {
 }
 
 impl Config {
-    /// Measured with `cargo bench --bench gan -- tune …` (flex, one thread, CPU seconds; metrics
-    /// are means over 8 seeds with drift control and foot fix on): `balanced` (64-128-128, 100
-    /// iterations a level, one critic step, lr 5e-4) trains the CMU walk in 25 s: at 2× coverage
-    /// 100 %, global/local diversity 1.03/0.98, speed ratio 1.00; the Rokoko dance in 48 s: 93.7 %,
-    /// 1.05/0.98, speed ratio 1.02 (GANimator after 200 iterations: 99.9 % in 519 s, 86.2 % in
-    /// 975 s). At lr 1e-4 the same budget reconstructs the walk worse (RMSE 0.46 against 0.29,
-    /// normalised units).
+    /// Measured with `cargo bench --bench gan -- tune …` (flex, one thread, CPU seconds under
+    /// team load; metrics are means over 8 seeds with drift control and foot fix on, as shipped):
+    /// `balanced` (64-128-128, 100 iterations a level, one critic step, lr 5e-4) trains the CMU
+    /// walk in 25–33 s: at 2× coverage 100 %, global/local diversity 1.11/1.06, speed ratio 1.00;
+    /// the Rokoko dance in 48–56 s: 94.0 %, 1.09/1.01, speed ratio 1.01, root drift 1.05
+    /// (GANimator after 200 iterations: 99.9 % in 519 s, 86.2 % in 975 s). At lr 1e-4 the same
+    /// budget reconstructs the walk worse (RMSE 0.46 against 0.29, normalised units).
     pub fn preset(preset: Preset) -> Config {
         let (hidden, iterations, critic_steps, learning_rate) = match preset {
             Preset::Fast => (vec![64, 128, 128], 50, 1, 5e-4),
