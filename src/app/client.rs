@@ -2,12 +2,17 @@
 
 use super::dom;
 use super::protocol::{Reply, Request};
-use wasm_bindgen::JsCast;
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen::closure::Closure;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
 pub struct Engine {
     worker: Worker,
+    /// Requests sent before the worker first answered: until its wasm has loaded and its handler
+    /// is in place, a message posted to it would be dropped.
+    waiting: Rc<RefCell<Option<Vec<JsValue>>>>,
     _onmessage: Closure<dyn FnMut(MessageEvent)>,
     _onerror: Closure<dyn FnMut(web_sys::Event)>,
 }
@@ -27,9 +32,14 @@ impl Engine {
         let options = WorkerOptions::new();
         options.set_type(WorkerType::Module);
         let worker = Worker::new_with_options(&url, &options).map_err(|e| dom::js_error(&e))?;
-        let on_reply = std::rc::Rc::new(on_reply);
+        let on_reply = Rc::new(on_reply);
         let replies = on_reply.clone();
+        let waiting: Rc<RefCell<Option<Vec<JsValue>>>> = Rc::new(RefCell::new(Some(Vec::new())));
+        let (queue, target) = (waiting.clone(), worker.clone());
         let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |event: MessageEvent| {
+            for request in queue.borrow_mut().take().unwrap_or_default() {
+                let _ = target.post_message(&request);
+            }
             if let Some(reply) = Reply::from_js(event.data()) {
                 replies(reply);
             }
@@ -42,10 +52,15 @@ impl Engine {
         });
         worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
         worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
-        Ok(Engine { worker, _onmessage: onmessage, _onerror: onerror })
+        Ok(Engine { worker, waiting, _onmessage: onmessage, _onerror: onerror })
     }
 
     pub fn send(&self, request: Request) {
-        let _ = self.worker.post_message(&request.to_js());
+        match self.waiting.borrow_mut().as_mut() {
+            Some(queue) => queue.push(request.to_js()),
+            None => {
+                let _ = self.worker.post_message(&request.to_js());
+            }
+        }
     }
 }

@@ -1,7 +1,9 @@
 //! The Compare view: every length-changing method on the same clip and length, played side by side
 //! in the viewer, with the metric table under them (exportable as CSV).
 
-use super::{App, Msg, dom};
+use super::protocol::CompareRow;
+use super::{App, Msg, clip, dom};
+use crate::bvh;
 use crate::methods::{self, Method};
 use crate::metrics::{self, Metrics};
 use crate::motion::Motion;
@@ -21,32 +23,48 @@ pub struct Outcome {
     pub rows: Vec<Row>,
 }
 
-/// Runs every method, yielding to the browser between them so the page repaints its progress.
-pub async fn run(original: &Motion, frames: usize, seed: u64, gan: Option<(Motion, f64)>) -> Outcome {
-    let mut rows = Vec::new();
-    for method in Method::ALL {
-        dom::yield_now().await;
-        let start = dom::now_ms();
-        let motion = methods::run(method, original, frames, seed);
-        let millis = dom::now_ms() - start;
-        rows.push(Row {
-            label: method.label().into(),
-            name: method.name().into(),
-            metrics: metrics::evaluate(original, &motion),
-            motion,
-            millis,
-        });
-    }
+/// Runs every method and scores it, in the engine worker (motion matching alone takes hundreds of
+/// ms); the rows cross to the page as BVH text and numbers.
+pub fn run(original: &Motion, frames: usize, seed: u64, gan: Option<(Motion, f64)>) -> Vec<CompareRow> {
+    let row = |name: &str, label: &str, motion: &Motion, millis| CompareRow {
+        name: name.into(),
+        label: label.into(),
+        bvh: bvh::write(&motion.to_bvh()),
+        millis,
+        metrics: metrics::evaluate(original, motion).values(),
+    };
+    let mut rows: Vec<CompareRow> = Method::ALL
+        .into_iter()
+        .map(|method| {
+            let start = dom::now_ms();
+            let motion = methods::run(method, original, frames, seed);
+            row(method.name(), method.label(), &motion, dom::now_ms() - start)
+        })
+        .collect();
     if let Some((motion, millis)) = gan {
-        rows.push(Row {
-            label: "Pyramid GAN (Motif)".into(),
-            name: "gan".into(),
-            metrics: metrics::evaluate(original, &motion),
-            motion,
-            millis,
-        });
+        rows.push(row("gan", "Pyramid GAN (Motif)", &motion, millis));
     }
-    Outcome { frames, rows }
+    rows
+}
+
+impl Outcome {
+    /// The page's side: the worker's rows back as motions to play.
+    pub fn from_rows(frames: usize, rows: Vec<CompareRow>) -> Result<Outcome, String> {
+        let rows = rows
+            .into_iter()
+            .map(|row| {
+                let parsed = clip::read(&row.bvh).map_err(|e| format!("the engine wrote a bad {} file: {e}", row.name))?;
+                Ok(Row {
+                    motion: Motion::from_bvh(&parsed),
+                    metrics: Metrics::from_values(row.metrics),
+                    label: row.label,
+                    name: row.name,
+                    millis: row.millis,
+                })
+            })
+            .collect::<Result<_, String>>()?;
+        Ok(Outcome { frames, rows })
+    }
 }
 
 fn csv(outcome: &Outcome) -> String {

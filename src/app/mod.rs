@@ -63,7 +63,6 @@ pub enum Msg {
     ModelFile(String, Result<Vec<u8>, String>),
     Share,
     Compare,
-    Compared(compare::Outcome),
     CloseCompare,
 }
 
@@ -270,12 +269,7 @@ impl Component for App {
                 Err(error) => self.error = Some(format!("{name}: {error}")),
             },
             Msg::Share => self.share_link = self.share().map(|link| link.url()),
-            Msg::Compare => self.start_compare(ctx),
-            Msg::Compared(outcome) => {
-                self.comparing = false;
-                self.compare = Some(outcome);
-                self.show(false);
-            }
+            Msg::Compare => self.start_compare(),
             Msg::CloseCompare => {
                 self.compare = None;
                 self.show(false);
@@ -382,9 +376,18 @@ impl App {
                 };
                 self.report(dom::download(&name, "application/octet-stream", &bytes));
             }
+            Reply::Compared { frames, rows } => {
+                self.comparing = false;
+                match compare::Outcome::from_rows(frames, rows) {
+                    Ok(outcome) => self.compare = Some(outcome),
+                    Err(error) => self.error = Some(error),
+                }
+                self.show(false);
+            }
             Reply::Failed { message } => {
                 self.pending = None;
                 self.generating = false;
+                self.comparing = false;
                 match self.training {
                     // A model stays usable after a failed generation or save.
                     Training::Trained { .. } => self.error = Some(message),
@@ -472,16 +475,15 @@ impl App {
         })
     }
 
-    fn start_compare(&mut self, ctx: &Context<Self>) {
+    fn start_compare(&mut self) {
         let (Some(clip), Some(frames)) = (&self.clip, self.target_frames()) else { return };
         if self.comparing {
             return;
         }
         self.comparing = true;
         // The GAN's row is its current result, when that has the requested length.
-        let gan = self.result.as_ref().filter(|r| r.motion.frames() == frames).map(|r| (r.motion.clone(), r.millis));
-        let (motion, seed) = (clip.motion.clone(), self.seed);
-        ctx.link().send_future(async move { Msg::Compared(compare::run(&motion, frames, seed, gan).await) });
+        let gan = self.result.as_ref().filter(|r| r.motion.frames() == frames).map(|r| (r.text.clone(), r.millis));
+        self.send(Request::Compare { bvh: clip.text.clone(), frames, seed: self.seed, gan });
     }
 
     fn key(&mut self, ctx: &Context<Self>, event: KeyboardEvent) -> bool {

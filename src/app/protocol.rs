@@ -5,7 +5,7 @@
 
 use super::engine::Status;
 use super::plot;
-use js_sys::{Object, Reflect, Uint8Array};
+use js_sys::{Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::JsValue;
 
 /// Page → worker.
@@ -15,6 +15,17 @@ pub enum Request {
     Generate { frames: usize, seed: u64, structure: usize },
     SaveModel,
     LoadModel { bytes: Vec<u8>, name: String },
+    /// Every method on `bvh` at `frames`; the GAN's current result (BVH, generation ms) joins.
+    Compare { bvh: String, frames: usize, seed: u64, gan: Option<(String, f64)> },
+}
+
+/// One method's row of the Compare table.
+pub struct CompareRow {
+    pub name: String,
+    pub label: String,
+    pub bvh: String,
+    pub millis: f64,
+    pub metrics: [Option<f64>; 7],
 }
 
 /// Worker → page.
@@ -37,6 +48,10 @@ pub enum Reply {
     },
     Model {
         bytes: Vec<u8>,
+    },
+    Compared {
+        frames: usize,
+        rows: Vec<CompareRow>,
     },
     Failed {
         message: String,
@@ -63,6 +78,12 @@ impl Writer {
     fn bytes(self, key: &str, value: &[u8]) -> Writer {
         self.set(key, Uint8Array::from(value).into())
     }
+
+    /// Missing numbers cross as `null`.
+    fn numbers(self, key: &str, values: &[Option<f64>]) -> Writer {
+        let array: Array = values.iter().map(|v| v.map_or(JsValue::NULL, JsValue::from)).collect();
+        self.set(key, array.into())
+    }
 }
 
 struct Reader(JsValue);
@@ -87,6 +108,15 @@ impl Reader {
     fn bytes(&self, key: &str) -> Vec<u8> {
         Uint8Array::new(&self.get(key)).to_vec()
     }
+
+    fn numbers<const N: usize>(&self, key: &str) -> [Option<f64>; N] {
+        let array = Array::from(&self.get(key));
+        std::array::from_fn(|k| array.get(k as u32).as_f64())
+    }
+
+    fn list(&self, key: &str) -> Vec<Reader> {
+        Array::from(&self.get(key)).iter().map(Reader).collect()
+    }
 }
 
 impl Request {
@@ -101,6 +131,13 @@ impl Request {
             Request::SaveModel => Writer::new("save-model"),
             Request::LoadModel { bytes, name } => {
                 Writer::new("load-model").bytes("bytes", bytes).set("name", name.into())
+            }
+            Request::Compare { bvh, frames, seed, gan } => {
+                let w = Writer::new("compare").set("bvh", bvh.into()).num("frames", *frames as f64).num("seed", *seed as f64);
+                match gan {
+                    Some((text, millis)) => w.set("gan", text.into()).num("ganMillis", *millis),
+                    None => w,
+                }
             }
         }
         .0
@@ -119,6 +156,12 @@ impl Request {
             },
             "save-model" => Request::SaveModel,
             "load-model" => Request::LoadModel { bytes: r.bytes("bytes"), name: r.str("name") },
+            "compare" => Request::Compare {
+                bvh: r.str("bvh"),
+                frames: r.count("frames"),
+                seed: r.num("seed") as u64,
+                gan: r.get("gan").as_string().map(|text| (text, r.num("ganMillis"))),
+            },
             _ => return None,
         })
     }
@@ -154,6 +197,21 @@ impl Reply {
                 .num("structure", *structure as f64)
                 .num("millis", *millis),
             Reply::Model { bytes } => Writer::new("model").bytes("bytes", bytes),
+            Reply::Compared { frames, rows } => {
+                let list: Array = rows
+                    .iter()
+                    .map(|row| {
+                        Writer::new("row")
+                            .set("name", row.name.as_str().into())
+                            .set("label", row.label.as_str().into())
+                            .set("bvh", row.bvh.as_str().into())
+                            .num("millis", row.millis)
+                            .numbers("metrics", &row.metrics)
+                            .0
+                    })
+                    .collect();
+                Writer::new("compared").num("frames", *frames as f64).set("rows", list.into())
+            }
             Reply::Failed { message } => Writer::new("failed").set("message", message.into()),
         }
         .0
@@ -186,6 +244,20 @@ impl Reply {
                 millis: r.num("millis"),
             },
             "model" => Reply::Model { bytes: r.bytes("bytes") },
+            "compared" => Reply::Compared {
+                frames: r.count("frames"),
+                rows: r
+                    .list("rows")
+                    .into_iter()
+                    .map(|row| CompareRow {
+                        name: row.str("name"),
+                        label: row.str("label"),
+                        bvh: row.str("bvh"),
+                        millis: row.num("millis"),
+                        metrics: row.numbers("metrics"),
+                    })
+                    .collect(),
+            },
             "failed" => Reply::Failed { message: r.str("message") },
             _ => return None,
         })

@@ -6,7 +6,7 @@
 use super::compute::{self, Compute};
 use super::engine::Model;
 use super::protocol::{Reply, Request};
-use super::{dom, train};
+use super::{compare, dom, train};
 use crate::bvh;
 use crate::motion::Motion;
 use std::cell::{Cell, RefCell};
@@ -112,6 +112,17 @@ fn handle(state: &Shared, request: Request) {
             Some(model) => post(Reply::Model { bytes: model.to_bytes() }),
             None => fail("no trained model to save".into()),
         },
+        Request::Compare { bvh, frames, seed, gan } => {
+            let read = |text: &str| super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh));
+            let gan = match gan.map(|(text, millis)| read(&text).map(|motion| (motion, millis))).transpose() {
+                Ok(gan) => gan,
+                Err(error) => return fail(format!("the GAN's result: {error}")),
+            };
+            match read(&bvh) {
+                Ok(original) => post(Reply::Compared { frames, rows: compare::run(&original, frames, seed, gan) }),
+                Err(error) => fail(error),
+            }
+        }
         Request::LoadModel { bytes, name } => match Model::from_bytes(&bytes) {
             Ok(model) => {
                 post(Reply::Trained { levels: model.levels(), note: format!("loaded from {name}") });

@@ -73,6 +73,19 @@ impl Metrics {
         ]
     }
 
+    /// The inverse of [`Metrics::values`] (for metrics that crossed a message as numbers); a
+    /// kinematic value that is missing reads as NaN.
+    pub fn from_values(v: [Option<f64>; 7]) -> Metrics {
+        let number = |x: Option<f64>| x.unwrap_or(f64::NAN);
+        Metrics {
+            patch: PatchScores { coverage: v[0], global_diversity: v[1], local_diversity: v[2] },
+            foot_skating: number(v[3]),
+            jitter: number(v[4]),
+            speed_ratio: number(v[5]),
+            root_drift: number(v[6]),
+        }
+    }
+
     /// Values as table text: coverage in percent, the rest with three significant-ish digits.
     pub fn formatted(&self) -> [String; 7] {
         let values = self.values();

@@ -65,3 +65,11 @@ fn planted_feet_that_slide_skate() {
 fn stride_follows_ganimator() {
     assert_eq!([120.0, 100.0, 60.0, 50.0, 30.0, 24.0, 119.875].map(ganimator_stride), [4, 2, 2, 1, 1, 1, 4]);
 }
+
+#[test]
+fn values_round_trip() {
+    let m = evaluate(&clip(), &shuffled(&clip(), 20));
+    assert_eq!(Metrics::from_values(m.values()), m);
+    let short = Metrics::from_values([None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
+    assert_eq!(short.values(), [None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
+}

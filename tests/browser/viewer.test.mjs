@@ -53,8 +53,12 @@ test('compare runs every method at the target length and exports CSV', async () 
   const page = await openPage(browser, srv.app + '/');
   await page.selectOption('#length-unit', 'frames');
   await page.fill('#length-value', '300');
+  const start = await page.evaluate(() => performance.now());
   await page.click('#compare');
   await page.waitForSelector('#compare-table', { timeout: 120_000 });
+  const end = await page.evaluate(() => performance.now());
+  const long = await page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e).length, [start, end]);
+  console.log(`compare at 300 frames: ${(end - start).toFixed(0)} ms in the engine worker; main-thread long tasks meanwhile: ${long}`);
   const rows = await page.$$eval('#compare-table tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent));
   assert.equal(rows.length, 4, `one row per method: ${rows}`);
   const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
