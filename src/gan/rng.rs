@@ -9,7 +9,10 @@ pub trait Draws {
     /// Uniform in [0, 1).
     fn unit(&mut self) -> f32;
     /// A `channels × frames` noise map (channel-major): one row of `frames` normals repeated
-    /// on every channel, as GANimator draws it.
+    /// on every channel, as GANimator draws it. Independent noise per channel gives the coarsest
+    /// generator so many input dimensions that it learns z* → clip by projection and maps any
+    /// other noise to nearly the mean pose (measured on the CMU walk: samples moved at 0.13 of
+    /// the clip's frame-to-frame change at level 0, 0.87 with this map).
     fn noise_map(&mut self, channels: usize, frames: usize) -> Vec<f32> {
         self.normals(frames).repeat(channels)
     }
