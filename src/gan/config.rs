@@ -68,7 +68,11 @@ impl Config {
     /// walk in 25–33 s: at 2× coverage 100 %, global/local diversity 1.11/1.06, speed ratio 1.00;
     /// the Rokoko dance in 48–56 s: 94.0 %, 1.09/1.01, speed ratio 1.01, root drift 1.05
     /// (GANimator after 200 iterations: 99.9 % in 519 s, 86.2 % in 975 s). At lr 1e-4 the same
-    /// budget reconstructs the walk worse (RMSE 0.46 against 0.29, normalised units).
+    /// budget reconstructs the walk worse (RMSE 0.46 against 0.29, normalised units). One
+    /// training seed is one draw: with seed 1 the dance gave 89.5 %, diversity 1.66/1.57.
+    /// `quality` (128-256-256, 300 iterations, two critic steps, lr 2e-4) trains the walk in
+    /// 383 s: 100 %, 0.64/0.58, speed ratio 0.98; the dance in 644 s: 97.2 %, 0.77/0.71, speed
+    /// ratio 1.02, root drift 1.08. It covers more and copies more.
     pub fn preset(preset: Preset) -> Config {
         let (hidden, iterations, critic_steps, learning_rate) = match preset {
             Preset::Fast => (vec![64, 128, 128], 50, 1, 5e-4),
