@@ -63,7 +63,7 @@ fn handle(state: &Shared, request: Request) {
                 return fail("the engine is still looking for a device".into());
             };
             let motion = match super::clip::read(&bvh) {
-                Ok(bvh) => Motion::from_bvh(&bvh),
+                Ok(bvh) => Motion::from_bvh(&bvh).without_reference_pose(),
                 Err(error) => return fail(error),
             };
             let cancel = Rc::new(Cell::new(false));
@@ -113,7 +113,7 @@ fn handle(state: &Shared, request: Request) {
             None => fail("no trained model to save".into()),
         },
         Request::Compare { bvh, frames, seed, gan } => {
-            let read = |text: &str| super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh));
+            let read = |text: &str| super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh).without_reference_pose());
             let gan = match gan.map(|(text, millis)| read(&text).map(|motion| (motion, millis))).transpose() {
                 Ok(gan) => gan,
                 Err(error) => return fail(format!("the GAN's result: {error}")),

@@ -30,8 +30,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The performance in a BVH file: a leading T-pose reference frame is not part of it.
 pub fn read_motion(path: &Path) -> Result<Motion, Failure> {
-    Ok(Motion::from_bvh(&read_bvh(path)?))
+    Ok(Motion::from_bvh(&read_bvh(path)?).without_reference_pose())
 }
 
 fn same_skeleton(a: &Motion, b: &Motion) -> bool {

@@ -1,7 +1,8 @@
 //! `motif resize`: train the pyramid GAN on a clip (or load a trained model) and write the clip
 //! at a new length; `--method` picks a training-free method instead.
 
-use super::{Failure, Length, read_bvh};
+use super::eval::read_motion;
+use super::{Failure, Length};
 use clap::ValueEnum;
 use motif::gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
 use motif::methods::Method;
@@ -84,8 +85,7 @@ fn parse_preset(name: &str) -> Result<Preset, String> {
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {
-    let bvh = read_bvh(&args.input)?;
-    let motion = Motion::from_bvh(&bvh);
+    let motion = read_motion(&args.input)?;
     let frames = output_frames(&args, &motion)?;
     let out = match args.method {
         ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan)?,
