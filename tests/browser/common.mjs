@@ -81,16 +81,17 @@ export function inspectFrames(path) {
 }
 
 /** Sets the target length in frames, trains with the tiny preset while the clip plays, and waits
- * until trained. Returns the training window and the main thread's tasks during it. */
-export async function train(page, frames, { during } = {}) {
+ * until trained. Returns the training window and, with `trace`, the main thread's tasks during it. */
+export async function train(page, frames, { during, trace = false } = {}) {
   await page.selectOption('#length-unit', 'frames');
   await page.fill('#length-value', String(frames));
   await page.selectOption('#preset', 'tiny');
   await page.waitForFunction(() => !document.querySelector('#train').disabled); // the worker found its device
   if ((await page.textContent('#play')) !== 'Pause') await page.keyboard.press(' ');
   const browser = page.context().browser();
-  const trace = join(ARTIFACTS, `trace-${Date.now()}.json`);
-  await browser.startTracing(page, { path: trace, categories: ['disabled-by-default-devtools.timeline'] });
+  const path = join(ARTIFACTS, `trace-${Date.now()}.json`);
+  // `toplevel` holds every task with its CPU time, and little else (about 1 MB a second).
+  if (trace) await browser.startTracing(page, { path, categories: ['toplevel'] });
   const start = await page.evaluate(() => performance.now());
   await page.click('#train');
   await page.waitForSelector('#progress', { timeout: 30_000 });
@@ -99,9 +100,10 @@ export async function train(page, frames, { during } = {}) {
     timeout: TRAIN_TIMEOUT,
   });
   const end = await page.evaluate(() => performance.now());
+  if (!trace) return { start, end };
   await browser.stopTracing();
-  const tasks = mainThreadTasks(JSON.parse(readFileSync(trace, 'utf8')));
-  unlinkSync(trace);
+  const tasks = mainThreadTasks(JSON.parse(readFileSync(path, 'utf8')));
+  unlinkSync(path);
   return { start, end, tasks };
 }
 
@@ -110,7 +112,7 @@ function mainThreadTasks(trace) {
   const events = trace.traceEvents ?? trace;
   const main = new Set(events.filter((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain').map((e) => `${e.pid}:${e.tid}`));
   return events
-    .filter((e) => e.ph === 'X' && e.name === 'RunTask' && main.has(`${e.pid}:${e.tid}`))
+    .filter((e) => e.ph === 'X' && e.name === 'ThreadControllerImpl::RunTask' && main.has(`${e.pid}:${e.tid}`))
     .map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
 }
 

@@ -27,7 +27,7 @@ for (const webgpu of [true, false]) {
       console.log(`${name}: device line: ${device}`);
       if (webgpu) assert.match(device, /^WebGPU: /, 'SwiftShader adapter found');
       else assert.match(device, /CPU/, 'no WebGPU: the CPU path says so');
-      const span = await train(page, TARGET);
+      const span = await train(page, TARGET, { trace: true });
       const r = await responsiveness(page, span);
       console.log(`${name}: training took ${((span.end - span.start) / 1000).toFixed(1)} s while the clip played; ` +
         `main thread: ${r.tasks} tasks, most CPU in one ${r.longestCpu.toFixed(1)} ms; long tasks (≥ 50 ms wall) ${r.longTasks}, longest ${r.longestWall.toFixed(0)} ms`);
