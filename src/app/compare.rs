@@ -31,7 +31,7 @@ pub fn run(original: &Motion, frames: usize, seed: u64, gan: Option<(Motion, f64
         label: label.into(),
         bvh: bvh::write(&motion.to_bvh()),
         millis,
-        metrics: metrics::evaluate(original, motion).values(),
+        metrics: metrics::evaluate(original, motion),
     };
     let mut rows: Vec<CompareRow> = Method::ALL
         .into_iter()
@@ -56,7 +56,7 @@ impl Outcome {
                 let parsed = clip::read(&row.bvh).map_err(|e| format!("the engine wrote a bad {} file: {e}", row.name))?;
                 Ok(Row {
                     motion: Motion::from_bvh(&parsed),
-                    metrics: Metrics::from_values(row.metrics),
+                    metrics: row.metrics,
                     label: row.label,
                     name: row.name,
                     millis: row.millis,

@@ -34,7 +34,7 @@ impl Compute {
 
 /// Finds the WebGPU adapter, or says why the CPU is used.
 pub async fn acquire() -> Compute {
-    if !has_webgpu() {
+    if navigator_gpu().is_none() {
         return Compute::cpu("this browser offers no WebGPU");
     }
     match Device::wgpu_options().init_with_setup_async().await {
@@ -62,7 +62,7 @@ pub async fn acquire() -> Compute {
 /// The adapter's name from the browser's `GPUAdapterInfo`, which wgpu leaves out: its description,
 /// else vendor and architecture ("google swiftshader"), as much as the browser reveals.
 async fn adapter_name() -> Option<String> {
-    let gpu = property(&property(&js_sys::global(), "navigator")?, "gpu")?;
+    let gpu = navigator_gpu()?;
     let request = property(&gpu, "requestAdapter")?.dyn_into::<js_sys::Function>().ok()?;
     let promise = request.call0(&gpu).ok()?.dyn_into::<js_sys::Promise>().ok()?;
     let adapter = wasm_bindgen_futures::JsFuture::from(promise).await.ok()?;
@@ -77,10 +77,9 @@ async fn adapter_name() -> Option<String> {
 }
 
 /// `navigator.gpu`, looked up on whatever global this runs in (it runs in the engine worker).
-fn has_webgpu() -> bool {
-    property(&js_sys::global(), "navigator")
-        .and_then(|navigator| property(&navigator, "gpu"))
-        .is_some_and(|gpu| !gpu.is_undefined() && !gpu.is_null())
+fn navigator_gpu() -> Option<wasm_bindgen::JsValue> {
+    let gpu = property(&property(&js_sys::global(), "navigator")?, "gpu")?;
+    (!gpu.is_undefined() && !gpu.is_null()).then_some(gpu)
 }
 
 fn property(object: &wasm_bindgen::JsValue, key: &str) -> Option<wasm_bindgen::JsValue> {

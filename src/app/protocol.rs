@@ -5,6 +5,7 @@
 
 use super::engine::Status;
 use super::plot;
+use crate::metrics::Metrics;
 use js_sys::{Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::JsValue;
 
@@ -25,7 +26,7 @@ pub struct CompareRow {
     pub label: String,
     pub bvh: String,
     pub millis: f64,
-    pub metrics: [Option<f64>; 7],
+    pub metrics: Metrics,
 }
 
 /// Worker → page.
@@ -206,7 +207,7 @@ impl Reply {
                             .set("label", row.label.as_str().into())
                             .set("bvh", row.bvh.as_str().into())
                             .num("millis", row.millis)
-                            .numbers("metrics", &row.metrics)
+                            .numbers("metrics", &row.metrics.values())
                             .0
                     })
                     .collect();
@@ -254,7 +255,7 @@ impl Reply {
                         label: row.str("label"),
                         bvh: row.str("bvh"),
                         millis: row.num("millis"),
-                        metrics: row.numbers("metrics"),
+                        metrics: Metrics::from_values(row.numbers("metrics")),
                     })
                     .collect(),
             },

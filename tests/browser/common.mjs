@@ -116,10 +116,15 @@ function mainThreadTasks(trace) {
     .map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
 }
 
+/** Long tasks (≥ 50 ms wall, as the page's PerformanceObserver saw them) that started in [start, end]. */
+export async function longTasks(page, { start, end }) {
+  return page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e), [start, end]);
+}
+
 /** How the page's main thread did while training: long tasks as the page saw them (≥ 50 ms wall,
  * PerformanceObserver) and the most CPU time any one task took (its own work, whatever the load). */
 export async function responsiveness(page, span) {
-  const seen = await page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e), [span.start, span.end]);
+  const seen = await longTasks(page, span);
   return {
     longTasks: seen.length,
     longestWall: Math.max(0, ...seen.map((t) => t.duration)),

@@ -2,7 +2,7 @@
 // ?clip= link to a host without CORS is explained.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, openPage, screenshot, servers, dropFile } from './common.mjs';
+import { launch, openPage, screenshot, servers, dropFile, longTasks } from './common.mjs';
 
 let srv, browser;
 before(async () => { srv = await servers(); browser = await launch({ webgpu: false }); });
@@ -57,7 +57,7 @@ test('compare runs every method at the target length and exports CSV', async () 
   await page.click('#compare');
   await page.waitForSelector('#compare-table', { timeout: 120_000 });
   const end = await page.evaluate(() => performance.now());
-  const long = await page.evaluate(([s, e]) => window.__longTasks.filter((t) => t.start >= s && t.start <= e).length, [start, end]);
+  const long = (await longTasks(page, { start, end })).length;
   console.log(`compare at 300 frames: ${(end - start).toFixed(0)} ms in the engine worker; main-thread long tasks meanwhile: ${long}`);
   const rows = await page.$$eval('#compare-table tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent));
   assert.equal(rows.length, 4, `one row per method: ${rows}`);
