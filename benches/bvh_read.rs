@@ -4,18 +4,12 @@
 //!
 //! `cargo bench --bench bvh_read [-- MEGABYTES]` (default 64; 1 MB = 10^6 bytes).
 
-use motif::bvh;
+use motif_bvh as bvh;
 use std::time::{Duration, Instant};
 
 fn main() {
     let megabytes: f64 = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(64.0);
-    let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh"));
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        println!("skipped: {} is absent, so there is nothing to measure", dir.display());
-        return;
-    };
-    let mut paths: Vec<_> = entries.filter_map(|e| Some(e.ok()?.path())).filter(|p| p.extension().is_some_and(|x| x == "bvh")).collect();
-    paths.sort();
+    let paths = motif_testdata::paths();
     let mut totals = [Totals::default(); 2];
     println!("{:<36} {:>7}   {:>20}   {:>20}", "file (enlarged)", "MB", "read MB/s (CPU)", "write MB/s (CPU)");
     for path in paths {

@@ -5,18 +5,15 @@
 //! single-threaded; times are wall clock, trainings also report CPU seconds (fair under load).
 
 use burn::prelude::Device;
-use motif::gan::footfix::fix_foot_skate;
-use motif::gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
-use motif::motion::Motion;
-use motif::motion::features::FeatureOptions;
+use motif_gan::footfix::fix_foot_skate;
+use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
+use motif_motion::Motion;
+use motif_motion::features::FeatureOptions;
 use std::time::Instant;
 
-const BVH_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh");
-
 fn load(name: &str) -> Option<Motion> {
-    let path = format!("{BVH_DIR}/{name}");
-    let text = std::fs::read_to_string(&path).ok()?;
-    Some(Motion::from_bvh(&motif::bvh::read(&text).expect("test clip parses")))
+    let text = motif_testdata::text(name)?;
+    Some(Motion::from_bvh(&motif_bvh::read(&text).expect("test clip parses")))
 }
 
 /// Seconds per iteration at each level, from `n` iterations per level after one warm-up.
@@ -69,7 +66,7 @@ fn quality(model: &Model, original: &Motion, seeds: u64) -> String {
         let mut sums = [0.0; 6];
         for seed in 0..seeds {
             let out = model.generate(&device, frames, &GenerateOptions { seed, ..Default::default() }).unwrap();
-            let m = motif::metrics::evaluate(original, &out);
+            let m = motif_metrics::evaluate(original, &out);
             let p = m.patch;
             let values = [p.coverage, p.global_diversity, p.local_diversity].map(|v| v.unwrap_or(f64::NAN));
             for (s, v) in sums.iter_mut().zip(values.into_iter().chain([m.foot_skating, m.speed_ratio, m.root_drift])) {
@@ -106,7 +103,7 @@ fn tune(args: &[String]) {
             _ => panic!("unknown setting {key}"),
         }
     }
-    let Some(motion) = load(&clip) else { return println!("skipped: {BVH_DIR} not found") };
+    let Some(motion) = load(&clip) else { return };
     let prepared = Prepared::new(&motion, FeatureOptions::default()).unwrap();
     let flex = Device::flex();
     let (model, wall, cpu) = full_training(&prepared, config.clone(), &flex);
@@ -127,10 +124,7 @@ fn main() {
         return tune(&args[1..]);
     }
     let quick = args.iter().any(|a| a == "quick");
-    let Some(walk) = load("cmu_12_01_walk_pybvh.bvh") else {
-        println!("skipped: {BVH_DIR} not found");
-        return;
-    };
+    let Some(walk) = load("cmu_12_01_walk_pybvh.bvh") else { return };
     let walk = Prepared::new(&walk, FeatureOptions::default()).unwrap();
     println!(
         "walk: {} frames × {} channels at {:.0} fps",
@@ -139,7 +133,7 @@ fn main() {
         walk.features.template.fps()
     );
     let flex = Device::flex();
-    let wgpu = motif::gan::device::wgpu().map(|(d, name)| {
+    let wgpu = motif_gan::device::wgpu().map(|(d, name)| {
         println!("wgpu adapter: {name}");
         d
     });

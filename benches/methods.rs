@@ -6,19 +6,15 @@
 //! target: ≤ 1 s).
 
 use burn::tensor::{Device, Tensor, TensorData};
-use motif::methods::{Method, run};
-use motif::metrics::cost::dot_products;
-use motif::metrics::evaluate;
-use motif::motion::Motion;
+use motif_methods::{Method, run};
+use motif_metrics::cost::dot_products;
+use motif_metrics::evaluate;
+use motif_motion::Motion;
 use std::time::Instant;
 
 fn clip(file: &str, frames: usize, fps: Option<f64>) -> Option<Motion> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh/").to_string() + file;
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        println!("skipped {file}: {path} is absent");
-        return None;
-    };
-    let mut motion = Motion::from_bvh(&motif::bvh::read(&text).expect("shared BVH files parse"));
+    let text = motif_testdata::text(file)?;
+    let mut motion = Motion::from_bvh(&motif_bvh::read(&text).expect("shared BVH files parse"));
     let joints = motion.skeleton.len();
     // CMU 01_01 starts with a T-pose reference frame: not part of the motion.
     let skip = usize::from(file.starts_with("cmu_01_01"));

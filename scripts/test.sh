@@ -5,5 +5,5 @@ cd "$(dirname "$0")/.."
 scripts/setup-test.sh
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/motif-target}"
 # wgpu must find Mesa's lavapipe (the only Vulkan device on CI machines).
-cargo test --release --locked
+cargo test --release --locked --workspace
 scripts/test-browser.sh

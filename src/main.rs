@@ -1,5 +1,8 @@
-//! The `motif` binary: the CLI natively, the web app on wasm32.
+//! The `motif` binary: the CLI natively, the web app on wasm32. The engines are the workspace's
+//! other crates; this package only drives them.
 
+#[cfg(target_arch = "wasm32")]
+mod app;
 #[cfg(not(target_arch = "wasm32"))]
 mod cli;
 
@@ -18,5 +21,5 @@ fn main() {
     }
     // SAFETY: runs the linker-generated constructors exactly once, before any other Rust code.
     unsafe { __wasm_call_ctors() };
-    motif::app::start();
+    app::start();
 }

@@ -2,12 +2,11 @@
 //! where Motif's FK puts them. Runs only when `blender` is on PATH (skipped with a message
 //! otherwise); each shared file that is absent is skipped with a message.
 
-use motif::bvh;
-use motif::motion::Motion;
-use std::path::{Path, PathBuf};
+use motif_bvh as bvh;
+use motif_motion::Motion;
+use std::path::PathBuf;
 use std::process::Command;
 
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh");
 
 /// Imports `argv[-2]` with Blender's own BVH importer at its default axis conversion and scale,
 /// and prints `MOTIF frame bone x y z` (world head positions) for the frames listed in `argv[-1]`.
@@ -77,17 +76,13 @@ fn blender_error(motion: &Motion) -> (f32, usize) {
 #[test]
 fn blender_imports_what_motif_writes() {
     if !on_path("blender") {
-        println!("skipped: blender is not on PATH");
+        motif_testdata::absent("blender on PATH (scripts/setup-test.sh installs it)");
         return;
     }
     // A walk resampled to 30 fps, four rotation orders in one file, and a YXZ rig at 100 fps.
     for file in ["cmu_12_01_walk_pybvh.bvh", "pybvh_bvh_example_mixed_orders.bvh", "rokoko_jesse_dance.bvh"] {
-        let path = Path::new(SHARED).join(file);
-        if !path.exists() {
-            println!("skipped: {} is absent", path.display());
-            continue;
-        }
-        let source = bvh::read(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let Some(text) = motif_testdata::text(file) else { continue };
+        let source = bvh::read(&text).unwrap();
         let motion = Motion::from_bvh(&source).resample_fps(30.0);
         let (error, compared) = blender_error(&motion);
         println!("{file} at 30 fps: Blender vs Motif FK, {compared} joint positions, max error {error:.2e} × height");

@@ -1,6 +1,6 @@
 //! The `motif` binary as a user runs it: exit codes and one-line `FILE:LINE: message` errors.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn motif(args: &[&str]) -> Output {
@@ -50,19 +50,14 @@ fn inspect_prints_summary_and_convert_changes_rate() {
     let output = scratch("tiny60.bvh");
     let out = motif(&["convert", input.to_str().unwrap(), "-o", output.to_str().unwrap(), "--fps", "60"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let converted = motif::bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap();
+    let converted = motif_bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap();
     assert_eq!(converted.frames(), 3);
     assert!((converted.frame_time - 1.0 / 60.0).abs() < 1e-6);
 }
 
 #[test]
 fn inspect_reads_every_shared_file() {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/bvh"));
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        eprintln!("skipped: {} is absent, the real BVH files were not inspected", dir.display());
-        return;
-    };
-    for path in entries.map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "bvh")) {
+    for path in motif_testdata::paths() {
         let out = motif(&["inspect", path.to_str().unwrap()]);
         assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stderr));
     }
@@ -73,7 +68,7 @@ fn demo_writes_a_clip_and_rejects_bad_lengths() {
     let output = scratch("demo.bvh");
     let out = motif(&["demo", "-o", output.to_str().unwrap(), "--seconds", "6", "--seed", "5"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let clip = motif::bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap();
+    let clip = motif_bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap();
     assert_eq!((clip.joints.len(), clip.frames()), (31, 180));
 
     let out = motif(&["demo", "-o", output.to_str().unwrap(), "--seconds", "1"]);
@@ -101,12 +96,12 @@ fn eval_and_compare_print_the_metrics() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.lines().next().unwrap().contains("100.0%"), "a clip covers itself: {text}");
-    assert_eq!(text.lines().count(), motif::metrics::Metrics::COLUMNS.len());
+    assert_eq!(text.lines().count(), motif_metrics::Metrics::COLUMNS.len());
 
     let out = motif(&["compare", file, "--ratio", "1.5", "--seed", "3", "--no-gan"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let table = String::from_utf8(out.stdout).unwrap();
-    for method in motif::methods::Method::ALL {
+    for method in motif_methods::Method::ALL {
         assert!(table.contains(&format!("| {} |", method.label())), "{} missing:\n{table}", method.label());
     }
     assert!(table.contains("→ 135 frames"), "{table}");

@@ -1,22 +1,10 @@
 //! Exports for run.mjs: load a BVH clip, run one method, evaluate the last result; each returns
 //! its wall time in milliseconds, measured with the host's `performance.now()`.
 
-// The engine modules are compiled from the main crate's sources; this harness calls only part
-// of their API.
-#![allow(dead_code, unused_imports)]
-
-#[path = "../../src/bvh/mod.rs"]
-mod bvh;
-#[path = "../../src/methods/mod.rs"]
-mod methods;
-#[path = "../../src/metrics/mod.rs"]
-mod metrics;
-#[path = "../../src/motion/mod.rs"]
-mod motion;
-#[path = "../../src/rng.rs"]
-mod rng;
-
-use motion::Motion;
+use motif_bvh as bvh;
+use motif_methods as methods;
+use motif_metrics as metrics;
+use motif_motion::Motion;
 use std::sync::Mutex;
 
 unsafe extern "C" {

@@ -1,10 +1,7 @@
 //! Two exports for bench.mjs: `input(len)` makes room for the text and returns where to write
 //! it, `parse()` reads it and returns the frame count (or minus the error's line).
 
-// The app uses helpers of the module that the reader does not.
-#[allow(dead_code, unused_imports)]
-#[path = "../../src/bvh/mod.rs"]
-mod bvh;
+use motif_bvh as bvh;
 
 use std::cell::RefCell;
 

@@ -2,10 +2,7 @@
 //! text that reads to the same hierarchy and values, with no warnings.
 #![no_main]
 
-// The app uses helpers of the module that the reader does not.
-#[allow(dead_code)]
-#[path = "../../src/bvh/mod.rs"]
-mod bvh;
+use motif_bvh as bvh;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);

@@ -1,7 +1,7 @@
 //! The loaded clip: where it came from, the parsed file, and its summary.
 
-use crate::bvh::{self, Bvh};
-use crate::motion::Motion;
+use motif_bvh::{self as bvh, Bvh};
+use motif_motion::Motion;
 
 /// Where the current clip came from; a share link can only name demo and URL sources.
 #[derive(Clone, Debug, PartialEq)]

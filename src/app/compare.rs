@@ -3,10 +3,10 @@
 
 use super::protocol::CompareRow;
 use super::{App, Msg, clip, dom};
-use crate::bvh;
-use crate::methods::{self, Method};
-use crate::metrics::{self, Metrics};
-use crate::motion::Motion;
+use motif_bvh as bvh;
+use motif_methods::{self as methods, Method};
+use motif_metrics::{self as metrics, Metrics};
+use motif_motion::Motion;
 use yew::prelude::*;
 
 pub struct Row {

@@ -2,9 +2,9 @@
 //! behind it is the `gan` module's public API; the UI sees plain numbers and motions.
 
 use super::plot;
-use crate::gan::{self, Config, Preset, Trainer};
-use crate::motion::Motion;
-use crate::motion::features::FeatureOptions;
+use motif_gan::{self as gan, Config, Preset, Trainer};
+use motif_motion::Motion;
+use motif_motion::features::FeatureOptions;
 use burn::prelude::Device;
 
 /// What the preset menu says. `tiny` lets the browser tests (and a curious class) run the whole

@@ -76,7 +76,7 @@ pub enum Training {
 
 /// A generated clip and how it was made (for the file name and the share link).
 pub struct Resized {
-    pub motion: crate::motion::Motion,
+    pub motion: motif_motion::Motion,
     /// The BVH text the worker wrote: shown, downloaded and shared as is.
     pub text: String,
     pub seed: u64,
@@ -145,7 +145,7 @@ impl Component for App {
             preset: shared
                 .preset
                 .clone()
-                .filter(|p| crate::gan::Preset::parse(p).is_some())
+                .filter(|p| motif_gan::Preset::parse(p).is_some())
                 .unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),
@@ -358,7 +358,7 @@ impl App {
                 self.generating = false;
                 match clip::read(&bvh) {
                     Ok(parsed) => {
-                        let motion = crate::motion::Motion::from_bvh(&parsed);
+                        let motion = motif_motion::Motion::from_bvh(&parsed);
                         self.result = Some(Resized { motion, text: bvh, seed, structure, millis });
                         self.share_link = None;
                         self.show(false);

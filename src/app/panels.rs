@@ -3,7 +3,7 @@
 
 use super::length::{MAX_RATIO, MIN_RATIO, Target, Unit};
 use super::{App, Msg, Training, engine};
-use crate::gan::Preset;
+use motif_gan::Preset;
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
 

@@ -5,7 +5,7 @@
 
 use super::engine::Status;
 use super::plot;
-use crate::metrics::Metrics;
+use motif_metrics::Metrics;
 use js_sys::{Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::JsValue;
 

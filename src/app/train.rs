@@ -4,8 +4,8 @@
 use super::compute::Compute;
 use super::dom;
 use super::engine::{Model, Status, Training};
-use crate::gan::TrainError;
-use crate::motion::Motion;
+use motif_gan::TrainError;
+use motif_motion::Motion;
 use std::cell::Cell;
 
 /// How long the loop runs before it lets messages (Cancel) in, in ms. The page is never blocked:

@@ -4,9 +4,9 @@
 //! Every track is sampled at the same time in seconds, so clips of different rates stay in sync.
 
 use super::dom;
-use crate::motion::Motion;
-use crate::motion::contacts;
-use crate::motion::features::FeatureOptions;
+use motif_motion::Motion;
+use motif_motion::contacts;
+use motif_motion::features::FeatureOptions;
 use glam::{Mat4, Vec3, Vec4, camera};
 use std::cell::RefCell;
 use std::rc::Rc;

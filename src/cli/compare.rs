@@ -4,8 +4,8 @@
 use super::eval::read_motion;
 use super::resize::{GanArgs, gan_resize};
 use super::{Failure, Length};
-use motif::methods::{Method, run as run_method};
-use motif::metrics::{Metrics, evaluate};
+use motif_methods::{Method, run as run_method};
+use motif_metrics::{Metrics, evaluate};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -42,10 +42,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
     println!("|---|---:|{}", "---:|".repeat(header.len()));
     let row = |label: &str, ms: String, metrics: &Metrics| println!("| {label} | {ms} | {} |", metrics.formatted().join(" | "));
     row("original (reference)", "–".into(), &evaluate(&original, &original));
-    let write = |name: &str, result: &motif::motion::Motion| match &args.out {
+    let write = |name: &str, result: &motif_motion::Motion| match &args.out {
         Some(dir) => {
             let path = dir.join(format!("{stem}_{name}.bvh"));
-            std::fs::write(&path, motif::bvh::write(&result.to_bvh())).map_err(|e| Failure::io(&path, e))
+            std::fs::write(&path, motif_bvh::write(&result.to_bvh())).map_err(|e| Failure::io(&path, e))
         }
         None => Ok(()),
     };

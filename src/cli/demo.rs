@@ -1,7 +1,7 @@
 //! `motif demo`: writes the synthetic demo dance as a BVH file.
 
 use super::Failure;
-use motif::demo::{self, Options};
+use motif_demo::{self as demo, Options};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -18,7 +18,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let dance = demo::generate(&Options { seconds: args.seconds, seed: args.seed }).map_err(Failure)?;
-    let text = motif::bvh::write(&dance.to_bvh());
+    let text = motif_bvh::write(&dance.to_bvh());
     std::fs::write(&args.output, &text).map_err(|e| Failure::io(&args.output, e))?;
     let moves: Vec<&str> = dance.segments.iter().map(|s| s.kind.name()).collect();
     println!(

@@ -1,8 +1,8 @@
 //! `motif eval ORIGINAL RESULT`: every metric of a result against its original.
 
 use super::{Failure, read_bvh};
-use motif::metrics::{Metrics, evaluate};
-use motif::motion::Motion;
+use motif_metrics::{Metrics, evaluate};
+use motif_motion::Motion;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]

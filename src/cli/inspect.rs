@@ -1,10 +1,10 @@
 //! `motif inspect` and `motif convert`.
 
 use super::{Failure, read_bvh};
-use motif::bvh::Channel;
-use motif::motion::Motion;
-use motif::motion::contacts::find_feet_in;
-use motif::motion::features::{FeatureOptions, static_joints};
+use motif_bvh::Channel;
+use motif_motion::Motion;
+use motif_motion::contacts::find_feet_in;
+use motif_motion::features::{FeatureOptions, static_joints};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -53,7 +53,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
 }
 
 /// Counts of each distinct channel list, e.g. `30× ZYX, 1× XYZ+ZYX`.
-fn channel_layout(bvh: &motif::bvh::Bvh) -> String {
+fn channel_layout(bvh: &motif_bvh::Bvh) -> String {
     let axes = |channels: &[Channel], rotation: bool| -> String {
         channels.iter().filter(|c| c.is_rotation() == rotation).map(|c| ["X", "Y", "Z"][c.axis()]).collect()
     };
@@ -77,5 +77,5 @@ pub fn convert(args: ConvertArgs) -> Result<(), Failure> {
         Some(fps) if fps.is_finite() && fps > 0.0 => Motion::from_bvh(&bvh).resample_fps(fps).to_bvh(),
         Some(fps) => return Err(Failure(format!("--fps {fps}: expected a positive frame rate"))),
     };
-    std::fs::write(&args.output, motif::bvh::write(&output)).map_err(|e| Failure::io(&args.output, e))
+    std::fs::write(&args.output, motif_bvh::write(&output)).map_err(|e| Failure::io(&args.output, e))
 }

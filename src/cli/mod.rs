@@ -39,7 +39,7 @@ pub struct Failure(pub String);
 
 impl Failure {
     /// `FILE:LINE: message` for a reader error.
-    pub fn parse(path: &std::path::Path, error: &motif::bvh::ParseError) -> Self {
+    pub fn parse(path: &std::path::Path, error: &motif_bvh::ParseError) -> Self {
         Failure(format!("{}:{}: {}", path.display(), error.line, error.message))
     }
 
@@ -68,9 +68,9 @@ pub fn main() -> ExitCode {
 }
 
 /// Reads and parses a BVH file, printing its warnings to stderr.
-pub fn read_bvh(path: &std::path::Path) -> Result<motif::bvh::Bvh, Failure> {
+pub fn read_bvh(path: &std::path::Path) -> Result<motif_bvh::Bvh, Failure> {
     let text = std::fs::read_to_string(path).map_err(|e| Failure::io(path, e))?;
-    let bvh = motif::bvh::read(&text).map_err(|e| Failure::parse(path, &e))?;
+    let bvh = motif_bvh::read(&text).map_err(|e| Failure::parse(path, &e))?;
     for warning in &bvh.warnings {
         eprintln!("{}:{}: warning: {}", path.display(), warning.line, warning.message);
     }
@@ -94,7 +94,7 @@ pub struct Length {
 
 impl Length {
     /// The length in frames of `motion`'s rate.
-    pub fn frames_for(&self, motion: &motif::motion::Motion) -> Result<usize, Failure> {
+    pub fn frames_for(&self, motion: &motif_motion::Motion) -> Result<usize, Failure> {
         match (self.frames, self.seconds, self.ratio) {
             (Some(n), _, _) => Ok(n),
             (_, Some(s), _) if s.is_finite() && s > 0.0 => Ok((s * motion.fps()).round() as usize + 1),

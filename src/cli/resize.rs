@@ -4,10 +4,10 @@
 use super::eval::read_motion;
 use super::{Failure, Length};
 use clap::ValueEnum;
-use motif::gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
-use motif::methods::Method;
-use motif::motion::Motion;
-use motif::motion::features::FeatureOptions;
+use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
+use motif_methods::Method;
+use motif_motion::Motion;
+use motif_motion::features::FeatureOptions;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -60,7 +60,7 @@ pub struct GanArgs {
     pub verbose: bool,
 }
 
-/// What `--method` names: the GAN, or one of `motif::methods`.
+/// What `--method` names: the GAN, or one of `motif_methods`.
 #[derive(Clone, Copy, Debug)]
 pub enum ResizeMethod {
     Gan,
@@ -89,9 +89,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let frames = output_frames(&args, &motion)?;
     let out = match args.method {
         ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan)?,
-        ResizeMethod::Other(method) => motif::methods::run(method, &motion, frames, args.gan.seed),
+        ResizeMethod::Other(method) => motif_methods::run(method, &motion, frames, args.gan.seed),
     };
-    let text = motif::bvh::write(&out.to_bvh());
+    let text = motif_bvh::write(&out.to_bvh());
     std::fs::write(&args.output, text).map_err(|e| Failure::io(&args.output, e))
 }
 
@@ -110,7 +110,7 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
     let device = match args.device {
         DeviceArg::Flex => burn::prelude::Device::flex(),
         DeviceArg::Wgpu => {
-            let (device, adapter) = motif::gan::device::wgpu().map_err(Failure)?;
+            let (device, adapter) = motif_gan::device::wgpu().map_err(Failure)?;
             if args.verbose {
                 eprintln!("wgpu adapter: {adapter}");
             }

@@ -1,0 +1,123 @@
+//! Generation from a trained pyramid: one pass, fresh noise at every level as in training.
+
+use super::model::Gan;
+use super::nets::{read_async, upload};
+use super::pyramid;
+use super::rng::{Draws, Rng};
+use super::train::{Upsampler, residual, scaled};
+use burn::prelude::*;
+
+impl Gan {
+    /// `frames × channels` features (un-normalised) for an output of `frames` frames.
+    ///
+    /// `keep_structure = 0` starts from noise at the coarsest level; `k > 0` starts at level `k`
+    /// from the original brought to the target length (its order and content kept, details
+    /// re-synthesised). Each level above the start gets noise at its own amplitude too, as the
+    /// generators saw in training (coarsest-only noise, as GANimator samples, measured less
+    /// diverse: walk at 2× global diversity 1.31 against 1.41 without foot fix, same coverage).
+    /// Levels beyond those trained are filled by linear resampling, so a model from a cancelled
+    /// run still gives the right length.
+    pub async fn generate_features(
+        &self,
+        device: &Device,
+        frames: usize,
+        seed: u64,
+        keep_structure: usize,
+    ) -> Result<Vec<f32>, String> {
+        if frames < 2 {
+            return Err(format!("cannot generate {frames} frames (at least 2)"));
+        }
+        let targets = pyramid::target_lengths(&self.lengths, frames);
+        let start = keep_structure.min(self.generators.len() - 1);
+        let mut rng = Rng::new(seed);
+        let noise = rng.noise_map(self.channels, targets[start]);
+        self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await
+    }
+
+    /// The pyramid's reconstruction of the original from the fixed noise map z*.
+    pub async fn reconstruct_features(&self, device: &Device) -> Result<Vec<f32>, String> {
+        self.synthesise(device, &self.lengths, 0, &self.z_star, None).await
+    }
+
+    /// `fine` draws the noise of the levels above `start`; `None` gives them zeros (the
+    /// reconstruction's noise).
+    async fn synthesise(
+        &self,
+        device: &Device,
+        targets: &[usize],
+        start: usize,
+        noise: &[f32],
+        mut fine: Option<&mut Rng>,
+    ) -> Result<Vec<f32>, String> {
+        let trained = self.generators.len();
+        let c = self.channels;
+        let frames = *targets.last().unwrap();
+        let noise = upload(&scaled(noise, self.amplitudes[start]), c, targets[start], device);
+        let mut x = if start == 0 {
+            residual(&self.generator(0, device), noise, None)
+        } else {
+            let coarse = pyramid::resample(&self.original, c, self.frames(), self.lengths[start - 1]);
+            let prev = pyramid::resample(&coarse, c, self.lengths[start - 1], targets[start]);
+            residual(&self.generator(start, device), noise, Some(upload(&prev, c, targets[start], device)))
+        };
+        for level in start + 1..trained {
+            let prev = Upsampler::new(targets[level - 1], targets[level], device).apply(x);
+            let noise = match fine.as_deref_mut() {
+                Some(rng) => upload(&scaled(&rng.noise_map(c, targets[level]), self.amplitudes[level]), c, targets[level], device),
+                None => Tensor::zeros(prev.dims(), device),
+            };
+            x = residual(&self.generator(level, device), noise, Some(prev));
+        }
+        let mut out = read_async(x).await?;
+        let reached = targets[trained - 1];
+        if reached != frames {
+            out = pyramid::resample(&out, c, reached, frames);
+        }
+        Ok(self.norm.invert(&pyramid::to_frame_major(&out, frames, c)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Config, Preset, TrainData, Trainer, pyramid};
+    use burn::prelude::Device;
+
+    /// A clip of many smooth channels: enough input noise dimensions for a generator to memorise
+    /// its reconstruction noise if every channel draws its own.
+    fn waves(frames: usize, channels: usize) -> TrainData {
+        let data = (0..frames)
+            .flat_map(|t| (0..channels).map(move |c| (t as f32 * (0.15 + 0.04 * c as f32) + c as f32).sin()))
+            .collect();
+        TrainData { frames, channels, data, contact: None }
+    }
+
+    #[test]
+    fn samples_from_fresh_noise_keep_the_originals_motion() {
+        // Regression: with independent noise per channel the coarsest generator learnt z* → clip
+        // and mapped any other noise to nearly the mean pose, so samples barely moved.
+        let device = Device::flex();
+        let (frames, channels) = (60, 32);
+        let config = Config { hidden: vec![32, 32, 32], iterations: 100, coarsest_ratio: 0.4, ..Config::preset(Preset::Fast) };
+        let mut trainer = Trainer::new(waves(frames, channels), config, &device).unwrap();
+        while trainer.progress().level < 1 {
+            pollster::block_on(trainer.step(20)).unwrap();
+        }
+        let gan = trainer.trained_so_far().unwrap();
+        let step_rms = |v: &[f32]| {
+            let v = gan.norm.apply(v);
+            let steps: Vec<f32> = (channels..v.len()).map(|i| v[i] - v[i - channels]).collect();
+            (steps.iter().map(|d| d * d).sum::<f32>() / steps.len() as f32).sqrt()
+        };
+        // What a perfect coarsest level gives: the clip brought down to its length and back up.
+        let coarse = gan.lengths[0];
+        let cm = pyramid::to_channel_major(&waves(frames, channels).data, frames, channels);
+        let round_trip = pyramid::resample(&pyramid::resample(&cm, channels, frames, coarse), channels, coarse, frames);
+        let original = step_rms(&pyramid::to_frame_major(&round_trip, frames, channels));
+        let mut ratio = 0.0;
+        for seed in 0..6 {
+            let out = pollster::block_on(gan.generate_features(&device, frames, 100 + seed, 0)).unwrap();
+            ratio += step_rms(&out) / original / 6.0;
+        }
+        assert!(ratio > 0.6, "samples move at {ratio:.2} of the original's frame-to-frame change");
+    }
+}

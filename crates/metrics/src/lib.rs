@@ -1,0 +1,153 @@
+//! How good is a resized clip? GANimator's patch metrics (coverage, global and local diversity)
+//! plus physical checks (foot skating, jitter, speed ratio, root drift), native and wasm.
+//!
+//! Patch metrics compare per-frame features (6D local rotation of every joint + foot contacts; no
+//! root position) at GANimator's working rate (frames dropped until about 30 fps), so figures
+//! compare with its paper. The physical metrics use world positions at the clip's own rate and
+//! are divided by the skeleton height, so they read the same for centimetres or metres.
+
+pub mod cost;
+pub mod kinematic;
+pub mod patch;
+
+pub use patch::{PatchScores, patch_scores};
+
+use motif_motion::contacts::{contact_labels, find_feet_in};
+use motif_motion::features::FeatureOptions;
+use motif_motion::rotation::quat_to_6d;
+use motif_motion::Motion;
+
+/// A foot is planted (for foot skating) within this many skeleton heights of its lowest point in
+/// the original.
+pub const PLANT_TOLERANCE: f32 = 0.03;
+/// Root paths shorter than this (skeleton heights) count as this long in the drift ratio, so a
+/// dance on the spot does not turn a few centimetres into a huge ratio.
+pub const MIN_ROOT_EXTENT: f64 = 0.05;
+
+/// Every metric of one result against its original.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Metrics {
+    pub patch: PatchScores,
+    /// Mean horizontal speed of planted feet, skeleton heights per second.
+    pub foot_skating: f64,
+    /// Mean jerk of all joints, skeleton heights per second³.
+    pub jitter: f64,
+    /// Mean joint speed of the result over the original's (1 = same speed).
+    pub speed_ratio: f64,
+    /// Horizontal extent of the root path over the original's (1 = same space used).
+    pub root_drift: f64,
+}
+
+/// One column of a metrics table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Column {
+    /// Identifier for CSV and code.
+    pub name: &'static str,
+    /// Header text.
+    pub label: &'static str,
+    /// What a good value looks like, for a tooltip or a legend.
+    pub reading: &'static str,
+}
+
+impl Metrics {
+    pub const COLUMNS: [Column; 7] = [
+        Column { name: "coverage", label: "coverage", reading: "share of the original's 30-frame windows found in the result; higher is better" },
+        Column { name: "global_diversity", label: "global div.", reading: "cost of explaining the result by copied ≥30-frame segments; 0 = a copy, higher = more new" },
+        Column { name: "local_diversity", label: "local div.", reading: "cost of each 15-frame window's nearest original window; 0 = copied snippets" },
+        Column { name: "foot_skating", label: "foot skate (h/s)", reading: "speed of planted feet in skeleton heights per second; lower is better" },
+        Column { name: "jitter", label: "jitter (h/s³)", reading: "mean jerk; compare with the original's" },
+        Column { name: "speed_ratio", label: "speed ratio", reading: "mean joint speed over the original's; 1 keeps the tempo" },
+        Column { name: "root_drift", label: "root drift", reading: "extent of the root path over the original's; 1 uses the same space" },
+    ];
+
+    /// Values in [`Metrics::COLUMNS`] order; `None` where a clip is too short for a window.
+    pub fn values(&self) -> [Option<f64>; 7] {
+        [
+            self.patch.coverage,
+            self.patch.global_diversity,
+            self.patch.local_diversity,
+            Some(self.foot_skating),
+            Some(self.jitter),
+            Some(self.speed_ratio),
+            Some(self.root_drift),
+        ]
+    }
+
+    /// The inverse of [`Metrics::values`] (for metrics that crossed a message as numbers); a
+    /// kinematic value that is missing reads as NaN.
+    pub fn from_values(v: [Option<f64>; 7]) -> Metrics {
+        let number = |x: Option<f64>| x.unwrap_or(f64::NAN);
+        Metrics {
+            patch: PatchScores { coverage: v[0], global_diversity: v[1], local_diversity: v[2] },
+            foot_skating: number(v[3]),
+            jitter: number(v[4]),
+            speed_ratio: number(v[5]),
+            root_drift: number(v[6]),
+        }
+    }
+
+    /// Values as table text: coverage in percent, the rest with three significant-ish digits.
+    pub fn formatted(&self) -> [String; 7] {
+        let values = self.values();
+        std::array::from_fn(|k| match values[k] {
+            None => "–".to_string(),
+            Some(v) if k == 0 => format!("{:.1}%", v * 100.0),
+            Some(v) if v.abs() >= 100.0 => format!("{v:.0}"),
+            Some(v) => format!("{v:.3}"),
+        })
+    }
+}
+
+/// Scores `result` against `original` (same skeleton).
+pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
+    let feet = find_feet_in(original);
+    let height = original.skeleton.height() as f64;
+    let (work_original, work_result) = (at_working_rate(original), at_working_rate(result));
+    let (a, channels) = patch_features(&work_original, &feet);
+    let (b, _) = patch_features(&work_result, &feet);
+    let joints = original.skeleton.len();
+    let (p, q) = (original.world_positions(), result.world_positions());
+    let up = original.up_axis();
+    let heights = kinematic::ground_heights(&p, joints, &feet, up);
+    let ground = kinematic::Ground { up, feet: &feet, heights: &heights, tolerance: PLANT_TOLERANCE * height as f32 };
+    let speed = kinematic::mean_joint_speed(&p, joints, original.frame_time);
+    let extent = |positions| kinematic::horizontal_extent(positions, joints, 0, up).max(MIN_ROOT_EXTENT * height);
+    Metrics {
+        patch: patch_scores(&a, &b, channels),
+        foot_skating: kinematic::foot_skating(&q, joints, result.frame_time, &ground) / height,
+        jitter: kinematic::mean_jerk(&q, joints, result.frame_time) / height,
+        speed_ratio: if speed > 0.0 { kinematic::mean_joint_speed(&q, joints, result.frame_time) / speed } else { 1.0 },
+        root_drift: extent(&q) / extent(&p),
+    }
+}
+
+/// GANimator's frame dropping: halve the rate while the result stays at or above about 30 fps
+/// (120 → 30, 100 → 50, 60 → 30, 30 stays).
+pub fn ganimator_stride(fps: f64) -> usize {
+    let mut stride = 1;
+    while fps / (2 * stride) as f64 >= 27.0 {
+        stride *= 2;
+    }
+    stride
+}
+
+fn at_working_rate(motion: &Motion) -> Motion {
+    let stride = ganimator_stride(motion.fps());
+    if stride == 1 || motion.frames() == 0 { motion.clone() } else { motion.resample_fps(motion.fps() / stride as f64) }
+}
+
+/// Per frame: the 6D local rotation of every joint, then one 0/1 contact label per foot (the
+/// same labels as the engines' features).
+fn patch_features(motion: &Motion, feet: &[usize]) -> (Vec<f32>, usize) {
+    let channels = motion.skeleton.len() * 6 + feet.len();
+    let contacts = contact_labels(motion, feet, FeatureOptions::default().contact_speed);
+    let mut out = Vec::with_capacity(motion.frames() * channels);
+    for frame in 0..motion.frames() {
+        out.extend(motion.frame_rotations(frame).iter().flat_map(|&q| quat_to_6d(q)));
+        out.extend(contacts[frame * feet.len()..(frame + 1) * feet.len()].iter().map(|&c| c as u8 as f32));
+    }
+    (out, channels)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,81 @@
+use super::*;
+use motif_demo::fixtures::dance as synthetic_dance;
+
+fn real_clip(file: &str) -> Option<Motion> {
+    motif_testdata::text(file).map(|text| Motion::from_bvh(&motif_bvh::read(&text).expect("shared BVH files parse")))
+}
+
+fn clip() -> Motion {
+    real_clip("cmu_12_01_walk_pybvh.bvh").unwrap_or_else(|| synthetic_dance(600, 120.0, 0.0))
+}
+
+/// The clip's `segment`-frame pieces in a scrambled order (a fixed permutation).
+fn shuffled(motion: &Motion, segment: usize) -> Motion {
+    let pieces = motion.frames() / segment;
+    let order: Vec<usize> = (0..pieces).map(|k| (k * 7 + 3) % pieces).collect();
+    assert!(pieces >= 4 && order.windows(2).all(|w| w[1] != w[0] + 1), "a real shuffle");
+    let times: Vec<f64> = order.iter().flat_map(|&p| (p * segment..(p + 1) * segment).map(|f| f as f64)).collect();
+    motion.sample(&times, motion.frame_time)
+}
+
+#[test]
+fn a_clip_against_itself_is_fully_covered_and_not_diverse() {
+    for motion in [clip(), synthetic_dance(300, 30.0, 0.0)] {
+        let m = evaluate(&motion, &motion);
+        assert_eq!(m.patch.coverage, Some(1.0));
+        assert!(m.patch.global_diversity.unwrap() < 1e-9, "{m:?}");
+        assert!(m.patch.local_diversity.unwrap() < 1e-9, "{m:?}");
+        assert!((m.speed_ratio - 1.0).abs() < 1e-12 && (m.root_drift - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn shuffled_segments_are_covered_but_diverse_only_below_the_copy_length() {
+    // At 120 fps, 60-frame pieces are 15 frames at GANimator's 30 fps: shorter than the 30-frame
+    // segments global diversity may copy, so it must pay for every piece. 120-frame pieces (30 at
+    // 30 fps) can be copied whole, and by GANimator's definition cost almost nothing.
+    let motion = clip();
+    assert_eq!(ganimator_stride(motion.fps()), 4);
+    let short = evaluate(&motion, &shuffled(&motion, 60));
+    assert!(short.patch.coverage.unwrap() > 0.9, "{short:?}");
+    let long = evaluate(&motion, &shuffled(&motion, 120));
+    assert!(long.patch.coverage.unwrap() > 0.9, "{long:?}");
+    let (g_short, g_long) = (short.patch.global_diversity.unwrap(), long.patch.global_diversity.unwrap());
+    assert!(g_short > 0.1 && g_short > 3.0 * g_long, "short pieces {g_short}, long pieces {g_long}");
+}
+
+#[test]
+fn twice_as_many_frames_at_the_same_rate_halve_the_speed() {
+    let motion = clip();
+    let times: Vec<f64> = (0..2 * motion.frames()).map(|f| f as f64 / 2.0).collect();
+    let slow = motion.sample(&times, motion.frame_time);
+    let m = evaluate(&motion, &slow);
+    assert!((m.speed_ratio - 0.5).abs() < 0.02, "{m:?}");
+}
+
+#[test]
+fn planted_feet_that_slide_skate() {
+    let clean = synthetic_dance(300, 30.0, 0.0);
+    let sliding = synthetic_dance(300, 30.0, 0.5);
+    let m_clean = evaluate(&clean, &clean);
+    assert!(m_clean.foot_skating < 1e-4, "{m_clean:?}");
+    let m_slide = evaluate(&clean, &sliding);
+    assert!(m_slide.foot_skating > 0.1, "{m_slide:?}");
+    // Sliding 0.5 units/s on a skeleton 1.5 units tall (feet to head end): ≈ 0.33 heights/s.
+    let expected = 0.5 / clean.skeleton.height() as f64;
+    assert!((m_slide.foot_skating - expected).abs() < 0.1 * expected, "{} vs {expected}", m_slide.foot_skating);
+}
+
+#[test]
+fn stride_follows_ganimator() {
+    assert_eq!([120.0, 100.0, 60.0, 50.0, 30.0, 24.0, 119.875].map(ganimator_stride), [4, 2, 2, 1, 1, 1, 4]);
+}
+
+#[test]
+fn values_round_trip() {
+    let m = evaluate(&clip(), &shuffled(&clip(), 20));
+    assert_eq!(Metrics::from_values(m.values()), m);
+    let short = Metrics::from_values([None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
+    assert_eq!(short.values(), [None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
+}
+

@@ -1,0 +1,129 @@
+//! Changing a clip's frame rate or its number of frames: rotations by slerp, translations by lerp.
+
+use super::Motion;
+
+impl Motion {
+    /// The same clip at `fps` frames per second: frame k shows time k / fps, up to the clip's
+    /// duration, so the motion keeps its speed. A 1-frame clip stays one frame.
+    pub fn resample_fps(&self, fps: f64) -> Motion {
+        assert!(fps.is_finite() && fps > 0.0, "resample_fps: frame rate must be positive, got {fps}");
+        let frames = self.frames();
+        if frames == 0 {
+            return Motion { frame_time: 1.0 / fps, ..self.clone() };
+        }
+        // Frame times are written rounded (0.0333333): a thousandth of a frame of slack keeps a
+        // duration that is a whole number of new frames from losing the last one.
+        let count = (self.duration() * fps + 1e-3).floor() as usize + 1;
+        let step = self.fps() / fps;
+        let times: Vec<f64> = (0..count).map(|k| (k as f64 * step).min((frames - 1) as f64)).collect();
+        self.sample(&times, 1.0 / fps)
+    }
+
+    /// The clip stretched or squeezed to `frames` frames over the same duration (first and last
+    /// frames kept), so the frame time changes and the motion keeps its speed. From a 1-frame
+    /// clip every frame is that pose, at the original frame time.
+    pub fn resample_frames(&self, frames: usize) -> Motion {
+        let source = self.frames();
+        let frame_time = if source > 1 && frames > 1 {
+            self.duration() / (frames - 1) as f64
+        } else {
+            self.frame_time
+        };
+        let scale = if frames > 1 { source.saturating_sub(1) as f64 / (frames - 1) as f64 } else { 0.0 };
+        let times: Vec<f64> = (0..frames).map(|k| k as f64 * scale).collect();
+        self.sample(&times, frame_time)
+    }
+
+    /// Frames at fractional source indices, each in `0..=frames-1`, played at `frame_time`
+    /// (the length-changing methods build on this).
+    pub fn sample(&self, times: &[f64], frame_time: f64) -> Motion {
+        let n = self.skeleton.len();
+        let last = self.frames().saturating_sub(1);
+        let mut rotations = Vec::with_capacity(times.len() * n);
+        let mut translations = Vec::with_capacity(times.len() * n);
+        for &time in times {
+            let below = (time.floor() as usize).min(last);
+            let above = (below + 1).min(last);
+            let t = (time - below as f64) as f32;
+            let (r0, r1) = (self.frame_rotations(below), self.frame_rotations(above));
+            let (p0, p1) = (self.frame_translations(below), self.frame_translations(above));
+            if t == 0.0 || below == above {
+                rotations.extend_from_slice(r0);
+                translations.extend_from_slice(p0);
+            } else {
+                rotations.extend(r0.iter().zip(r1).map(|(a, b)| a.slerp(*b, t).normalize()));
+                translations.extend(p0.iter().zip(p1).map(|(a, b)| a.lerp(*b, t)));
+            }
+        }
+        Motion { skeleton: self.skeleton.clone(), frame_time, rotations, translations }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use motif_bvh::Channel::*;
+    use crate::Motion;
+    use crate::rotation::angle_between;
+    use crate::skeleton::tests::{joint, skeleton};
+    use glam::{Quat, Vec3};
+
+    /// One joint spinning about Y at 1 rad/s and moving along X at 1 unit/s.
+    fn spin(frames: usize, fps: f64) -> Motion {
+        let s = skeleton(vec![joint("root", None, [0.0; 3], &[Xposition, Yposition, Zposition, Yrotation])]);
+        let time = |f: usize| f as f32 / fps as f32;
+        Motion {
+            skeleton: s,
+            frame_time: 1.0 / fps,
+            rotations: (0..frames).map(|f| Quat::from_rotation_y(time(f))).collect(),
+            translations: (0..frames).map(|f| Vec3::new(time(f), 0.0, 0.0)).collect(),
+        }
+    }
+
+    fn assert_on_path(motion: &Motion) {
+        for f in 0..motion.frames() {
+            let t = (f as f64 * motion.frame_time) as f32;
+            assert!(angle_between(motion.rotations[f], Quat::from_rotation_y(t)) < 1e-5, "frame {f}");
+            assert!((motion.translations[f].x - t).abs() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn fps_keeps_speed_and_duration() {
+        let clip = spin(121, 120.0); // exactly one second
+        let down = clip.resample_fps(30.0);
+        assert_eq!(down.frames(), 31);
+        assert!((down.fps() - 30.0).abs() < 1e-9);
+        assert_on_path(&down);
+        // 120 → 30 lands on whole frames: no interpolation at all.
+        assert_eq!(down.rotations[3], clip.rotations[12]);
+        let odd = clip.resample_fps(47.0);
+        assert_eq!(odd.frames(), 48);
+        assert_on_path(&odd);
+        assert_on_path(&clip.resample_fps(240.0));
+    }
+
+    #[test]
+    fn frames_stretch_the_same_duration() {
+        let clip = spin(31, 30.0);
+        for frames in [2, 7, 31, 100] {
+            let out = clip.resample_frames(frames);
+            assert_eq!(out.frames(), frames);
+            assert!((out.duration() - 1.0).abs() < 1e-9);
+            assert_on_path(&out);
+        }
+        assert_eq!(clip.resample_frames(0).frames(), 0);
+        assert_eq!(clip.resample_frames(1).rotations, clip.rotations[..1]);
+    }
+
+    #[test]
+    fn single_frame_clip_stays_sensible() {
+        let pose = spin(1, 24.0);
+        let fps = pose.resample_fps(30.0);
+        assert_eq!(fps.frames(), 1);
+        assert!((fps.fps() - 30.0).abs() < 1e-9);
+        let many = pose.resample_frames(5);
+        assert_eq!(many.frames(), 5);
+        assert!(many.rotations.iter().all(|q| *q == pose.rotations[0]));
+        assert_eq!(many.frame_time, pose.frame_time);
+    }
+}
