@@ -87,37 +87,83 @@ fn swinging(frames: usize) -> String {
     format!("{header}Frames: {frames}\nFrame Time: 0.0333333\n{rows}")
 }
 
+fn swinging_file(name: &str, frames: usize) -> String {
+    let path = scratch(name);
+    std::fs::write(&path, swinging(frames)).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
 #[test]
-fn eval_and_compare_print_the_metrics() {
-    let path = scratch("swing.bvh");
-    std::fs::write(&path, swinging(90)).unwrap();
-    let file = path.to_str().unwrap();
-    let out = motif(&["eval", file, file]);
+fn eval_prints_every_metric() {
+    let file = swinging_file("swing-eval.bvh", 90);
+    let out = motif(&["eval", &file, &file]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.lines().next().unwrap().contains("100.0%"), "a clip covers itself: {text}");
     assert_eq!(text.lines().count(), motif_metrics::Metrics::COLUMNS.len());
+}
 
-    let out = motif(&["compare", file, "--ratio", "1.5", "--seed", "3", "--no-gan"]);
+#[test]
+fn eval_of_several_results_prints_a_table_and_inter_sample_diversity() {
+    let file = swinging_file("swing-many.bvh", 90);
+    let out = motif(&["eval", &file, &file, &file]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with(&format!("| {file} |"))).count(), 2, "{text}");
+    assert!(text.contains("inter-sample diversity 0.000"), "two copies: {text}");
+}
+
+#[test]
+fn eval_refuses_a_result_on_an_unrelated_skeleton() {
+    let file = swinging_file("swing-unrelated.bvh", 90);
+    let other = scratch("other.bvh");
+    std::fs::write(&other, swinging(40).replace("LeftFoot", "RightFoot")).unwrap();
+    let out = motif(&["eval", &file, other.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(stderr.contains("share 1 joint name(s); at least 2 are needed"), "{stderr}");
+}
+
+#[test]
+fn compare_prints_every_method() {
+    let file = swinging_file("swing-compare.bvh", 90);
+    let out = motif(&["compare", &file, "--ratio", "1.5", "--seed", "3", "--no-gan"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let table = String::from_utf8(out.stdout).unwrap();
     for method in motif_methods::Method::ALL {
         assert!(table.contains(&format!("| {} |", method.label())), "{} missing:\n{table}", method.label());
     }
     assert!(table.contains("→ 135 frames"), "{table}");
+    assert!(!motif(&["compare", &file]).status.success(), "a length is required");
+}
 
-    let other = scratch("other.bvh");
-    std::fs::write(&other, swinging(40).replace("LeftFoot", "RightFoot")).unwrap();
-    let out = motif(&["eval", file, other.to_str().unwrap()]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8(out.stderr).unwrap().contains("joint names differ"));
-    assert!(!motif(&["compare", file]).status.success(), "a length is required");
-
+#[test]
+fn resize_with_a_method_writes_the_requested_length() {
+    let file = swinging_file("swing-resize.bvh", 90);
     let resized = scratch("seam.bvh");
-    let out = motif(&["resize", file, "--frames", "50", "--method", "seam", "-o", resized.to_str().unwrap()]);
+    let out = motif(&["resize", &file, "--frames", "50", "--method", "seam", "-o", resized.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let out = motif(&["inspect", resized.to_str().unwrap()]);
     assert!(String::from_utf8(out.stdout).unwrap().contains("frames:     50"));
-    let out = motif(&["resize", file, "--frames", "50", "--method", "magic", "-o", resized.to_str().unwrap()]);
+}
+
+#[test]
+fn resize_names_the_methods_it_knows() {
+    let file = swinging_file("swing-magic.bvh", 90);
+    let resized = scratch("magic.bvh");
+    let out = motif(&["resize", &file, "--frames", "50", "--method", "magic", "-o", resized.to_str().unwrap()]);
     assert!(String::from_utf8(out.stderr).unwrap().contains("unknown method \"magic\" (gan, resample, drop, seam, match)"));
+}
+
+#[test]
+fn filmstrip_draws_one_row_per_clip() {
+    let file = swinging_file("swing-strip.bvh", 90);
+    let svg = scratch("strip.svg");
+    let out = motif(&["filmstrip", &file, &file, "-o", svg.to_str().unwrap(), "--every", "0.5"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    // 90 frames at 30 fps: 2.97 s, so figures at 0, 0.5, … 2.5 s: 6 per row.
+    assert_eq!(text.matches("<path").count(), 12, "{text}");
+    let out = motif(&["filmstrip", &file, "-o", svg.to_str().unwrap(), "--every", "0"]);
+    assert!(String::from_utf8(out.stderr).unwrap().contains("--every"));
 }

@@ -1,41 +1,64 @@
-//! `motif eval ORIGINAL RESULT`: every metric of a result against its original.
+//! `motif eval ORIGINAL RESULT...`: every metric of each result against its original, and how
+//! different the results are from one another.
 
 use super::{Failure, read_bvh};
-use motif_metrics::{Metrics, evaluate};
+use motif_metrics::{Metrics, evaluate_shared, inter_sample_diversity};
 use motif_motion::Motion;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The clip the result was made from.
+    /// The clip the results were made from.
     pub original: PathBuf,
-    /// The resized clip, on the same skeleton.
-    pub result: PathBuf,
+    /// One or more results: on the original's skeleton, or on part of it (joints matched by
+    /// name, e.g. another tool's output without the finger joints; lengths rescaled).
+    #[arg(required = true)]
+    pub results: Vec<PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let original = read_motion(&args.original)?;
-    let result = read_motion(&args.result)?;
-    if !same_skeleton(&original, &result) {
-        return Err(Failure(format!(
-            "{}: not on the skeleton of {} (joint names differ)",
-            args.result.display(),
-            args.original.display()
-        )));
+    let mut results = Vec::with_capacity(args.results.len());
+    for path in &args.results {
+        let result = read_motion(path)?;
+        let (metrics, shared) = evaluate_shared(&original, &result).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+        if !(shared.missing.is_empty() && shared.extra.is_empty()) {
+            eprintln!(
+                "{}: scored on the {} joints it shares with {} (missing: {}; extra: {}; lengths ×{:.4})",
+                path.display(),
+                shared.used.len(),
+                args.original.display(),
+                list(&shared.missing),
+                list(&shared.extra),
+                shared.scale
+            );
+        }
+        results.push((path, metrics, result));
     }
-    let metrics = evaluate(&original, &result);
-    for (column, value) in Metrics::COLUMNS.iter().zip(metrics.formatted()) {
-        println!("{:<18} {:>10}   {}", column.label, value, column.reading);
+    if let [(_, metrics, _)] = results.as_slice() {
+        for (column, value) in Metrics::COLUMNS.iter().zip(metrics.formatted()) {
+            println!("{:<18} {:>10}   {}", column.label, value, column.reading);
+        }
+        return Ok(());
+    }
+    println!("| result | {} |", Metrics::COLUMNS.map(|c| c.label).join(" | "));
+    println!("|---|{}", "---:|".repeat(Metrics::COLUMNS.len()));
+    for (path, metrics, _) in &results {
+        println!("| {} | {} |", path.display(), metrics.formatted().join(" | "));
+    }
+    let samples: Vec<Motion> = results.into_iter().map(|(_, _, m)| m).collect();
+    match inter_sample_diversity(&samples) {
+        Some(d) => println!("\ninter-sample diversity {d:.3}   mean global diversity of each result against each other one; 0 = they copy each other"),
+        None => println!("\ninter-sample diversity –   (results on different skeletons, or too short)"),
     }
     Ok(())
+}
+
+fn list(names: &[String]) -> String {
+    if names.is_empty() { "none".into() } else { names.join(", ") }
 }
 
 /// The performance in a BVH file: a leading T-pose reference frame is not part of it.
 pub fn read_motion(path: &Path) -> Result<Motion, Failure> {
     Ok(Motion::from_bvh(&read_bvh(path)?).without_reference_pose())
-}
-
-fn same_skeleton(a: &Motion, b: &Motion) -> bool {
-    let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
-    names(a) == names(b)
 }

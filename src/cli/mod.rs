@@ -5,6 +5,7 @@
 mod compare;
 mod demo;
 mod eval;
+mod filmstrip;
 mod inspect;
 pub mod resize;
 
@@ -32,6 +33,8 @@ enum Command {
     Compare(compare::Args),
     /// Write the synthetic demo dance (a seeded sequence of distinct moves) as a BVH file.
     Demo(demo::Args),
+    /// Draw clips as rows of stick figures over time (SVG), to see whether they move alike.
+    Filmstrip(filmstrip::Args),
 }
 
 /// A failure to report as one line and a non-zero exit.
@@ -57,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => eval::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Demo(args) => demo::run(args),
+        Command::Filmstrip(args) => filmstrip::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

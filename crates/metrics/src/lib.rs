@@ -121,6 +121,66 @@ pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
     }
 }
 
+/// How [`evaluate_shared`] matched two skeletons.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SharedJoints {
+    /// Joints scored, by name, in the original's order.
+    pub used: Vec<String>,
+    /// The original's joints the result lacks (a tool dropped them), and the result's extra ones.
+    pub missing: Vec<String>,
+    pub extra: Vec<String>,
+    /// The factor the result's lengths were multiplied by to match the original's size.
+    pub scale: f32,
+}
+
+/// Scores `result` against `original` on the joints they share by name, so the output of a tool
+/// that drops or adds joints, or works at another scale, can be put beside Motif's. Both are
+/// restricted to the shared joints (world poses kept) and the result is scaled to the original's
+/// total bone length. Same skeleton: the same as [`evaluate`].
+pub fn evaluate_shared(original: &Motion, result: &Motion) -> Result<(Metrics, SharedJoints), String> {
+    let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
+    let (ours, theirs) = (names(original), names(result));
+    if ours == theirs {
+        let shared = SharedJoints { used: ours, missing: vec![], extra: vec![], scale: 1.0 };
+        return Ok((evaluate(original, result), shared));
+    }
+    let used: Vec<String> = ours.iter().filter(|n| theirs.contains(n)).cloned().collect();
+    let missing = ours.iter().filter(|n| !used.contains(n)).cloned().collect();
+    let extra = theirs.iter().filter(|n| !used.contains(n)).cloned().collect();
+    if used.len() < 2 {
+        return Err(format!("the two skeletons share {} joint name(s); at least 2 are needed", used.len()));
+    }
+    let keep: Vec<&str> = used.iter().map(String::as_str).collect();
+    let a = original.restricted_to(&keep).map_err(|e| format!("original: {e}"))?;
+    let b = result.restricted_to(&keep).map_err(|e| format!("result: {e}"))?;
+    let size = b.bone_length_sum();
+    let scale = if size > 0.0 { a.bone_length_sum() / size } else { 1.0 };
+    let metrics = evaluate(&a, &b.scaled(scale));
+    Ok((metrics, SharedJoints { used, missing, extra, scale }))
+}
+
+/// Inter-sample diversity (after SinMDM): the mean, over ordered pairs of samples from one model,
+/// of one sample's global diversity against the other, in GANimator's units. 0 when every sample
+/// copies the others (a model that always emits the same motion, new or not); `None` for fewer
+/// than two samples, samples on different skeletons, or samples too short for the segment length.
+pub fn inter_sample_diversity(samples: &[Motion]) -> Option<f64> {
+    let first = samples.first()?;
+    if samples.iter().any(|s| s.skeleton.joints.iter().map(|j| &j.name).ne(first.skeleton.joints.iter().map(|j| &j.name))) {
+        return None;
+    }
+    let feet = find_feet_in(first);
+    let features: Vec<(Vec<f32>, usize)> = samples.iter().map(|s| patch_features(&at_working_rate(s), &feet)).collect();
+    let mut scores = vec![];
+    for (i, (a, channels)) in features.iter().enumerate() {
+        for (j, (b, _)) in features.iter().enumerate() {
+            if i != j {
+                scores.push(patch_scores(a, b, *channels).global_diversity?);
+            }
+        }
+    }
+    (!scores.is_empty()).then(|| scores.iter().sum::<f64>() / scores.len() as f64)
+}
+
 /// GANimator's frame dropping: halve the rate while the result stays at or above about 30 fps
 /// (120 → 30, 100 → 50, 60 → 30, 30 stays).
 pub fn ganimator_stride(fps: f64) -> usize {

@@ -79,3 +79,27 @@ fn values_round_trip() {
     assert_eq!(short.values(), [None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
 }
 
+#[test]
+fn a_tool_that_drops_joints_and_rescales_is_scored_on_the_shared_ones() {
+    let motion = synthetic_dance(300, 30.0, 0.0);
+    let keep: Vec<&str> = motion.skeleton.joints.iter().map(|j| j.name.as_str()).filter(|n| *n != "Head").collect();
+    let other_tool = motion.restricted_to(&keep).unwrap().scaled(0.01);
+    let (m, shared) = evaluate_shared(&motion, &other_tool).unwrap();
+    assert_eq!(shared.missing, ["Head"]);
+    assert!(shared.extra.is_empty() && (shared.scale - 100.0).abs() < 1e-3, "{shared:?}");
+    // A copy on fewer joints and at another scale is still a copy.
+    assert!(m.patch.global_diversity.unwrap() < 1e-6 && (m.speed_ratio - 1.0).abs() < 1e-4, "{m:?}");
+    assert!(m.foot_skating < 1e-4, "{m:?}");
+    let (same, shared) = evaluate_shared(&motion, &motion).unwrap();
+    assert_eq!((same, shared.scale), (evaluate(&motion, &motion), 1.0));
+}
+
+#[test]
+fn samples_that_copy_each_other_have_no_inter_sample_diversity() {
+    let motion = clip();
+    let copies = [motion.clone(), motion.clone()];
+    assert!(inter_sample_diversity(&copies).unwrap() < 1e-9);
+    let shuffles = [shuffled(&motion, 60), shuffled(&motion, 40), motion.clone()];
+    assert!(inter_sample_diversity(&shuffles).unwrap() > 0.1);
+    assert_eq!(inter_sample_diversity(&copies[..1]), None);
+}

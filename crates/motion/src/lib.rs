@@ -14,6 +14,7 @@ mod reference_pose;
 pub mod rng;
 pub mod rotation;
 mod skeleton;
+mod subset;
 #[cfg(test)]
 mod real_files;
 
