@@ -7,7 +7,8 @@ use std::fmt;
 pub const MAGIC: &[u8; 8] = b"MOTIFGAN";
 /// 2: noise maps are one row repeated on every channel (version-1 models were trained on
 /// independent per-channel noise and would sample collapsed motion from the new noise).
-pub const VERSION: u32 = 2;
+/// 3: z* is stored at the scale it is used (it may be drawn unlike a sample's noise).
+pub const VERSION: u32 = 3;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {

@@ -49,6 +49,7 @@ impl Prepared {
             channels: self.features.layout.channels,
             data: self.features.data.clone(),
             contact: contact_layout(&self.features),
+            rotation_channels: self.features.layout.translations,
         }
     }
 
@@ -190,9 +191,7 @@ impl Model {
             let root = [ground[0], ground[1]];
             keep_root_in_range(&mut data, c, root, &self.features.data);
         }
-        let motion = self.features.decode(&data, work);
-        let mut out = if work == frames { motion } else { motion.resample_frames(frames) };
-        out.frame_time = self.input_frame_time;
+        let mut out = self.at_input_rate(self.features.decode(&data, work), frames);
         if options.foot_fix && !layout.feet.is_empty() {
             let feet = layout.feet.len();
             let contacts: Vec<bool> = (0..frames)
@@ -205,6 +204,21 @@ impl Model {
             fix_foot_skate(&mut out, &layout.feet, &contacts);
         }
         Ok(out)
+    }
+
+    /// The model's reconstruction of its clip from z*, as it comes out of the network (no drift
+    /// control, no foot fix): how far from a perfect copy the model is, i.e. the diversity
+    /// metrics' noise floor for this model.
+    pub async fn reconstruct_async(&self, device: &Device) -> Result<Motion, String> {
+        let data = self.gan.reconstruct_features(device).await?;
+        Ok(self.at_input_rate(self.features.decode(&data, self.gan.frames()), self.input_frames()))
+    }
+
+    /// A working-rate motion brought to `frames` frames at the input's rate.
+    fn at_input_rate(&self, motion: Motion, frames: usize) -> Motion {
+        let mut out = if motion.frames() == frames { motion } else { motion.resample_frames(frames) };
+        out.frame_time = self.input_frame_time;
+        out
     }
 
     /// Blocking form of [`Model::generate_async`] (native only).

@@ -35,6 +35,27 @@ impl fmt::Display for Preset {
     }
 }
 
+/// How z*, the fixed input that the reconstruction loss maps onto the clip, is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReconstructionNoise {
+    /// Like a sample's noise (one row on every channel, at level 0's amplitude): the loss then pins
+    /// the sampling map itself to the clip.
+    SampleLike,
+    /// Independent N(0, 1) on every channel, unscaled (GANimator): outside the sampling
+    /// distribution, so samples are free to differ from the clip.
+    PerChannel,
+}
+
+/// How the features are standardised before training.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scaling {
+    /// Every channel to zero mean and unit spread.
+    PerChannel,
+    /// Zero mean per channel; one spread for all rotation channels, so near-still joints stay
+    /// small next to the noise (as in GANimator's raw features); root and contacts per channel.
+    SharedRotations,
+}
+
 /// Everything that shapes training. `Config::preset` gives the measured defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
@@ -48,14 +69,21 @@ pub struct Config {
     pub iterations: usize,
     /// Critic updates per generator update.
     pub critic_steps: usize,
+    /// Each critic update sees a freshly drawn fake (GANimator), not one fake shared by all.
+    pub fresh_fakes: bool,
+    /// Past fakes kept for the critic (GANimator's pool of 50); 0 keeps none.
+    pub replay: usize,
     pub learning_rate: f64,
     pub lambda_gp: f32,
     pub lambda_rec: f32,
     pub lambda_contact: f32,
     /// Temporal coherence (the thesis's smoothness term); 0 switches it off.
     pub lambda_coherence: f32,
-    /// Generator inputs from the frozen coarser levels drawn per level, reused across iterations.
+    /// Generator inputs from the frozen coarser levels drawn per level, reused across iterations;
+    /// 0 draws a fresh one through every trained level at each iteration (GANimator).
     pub pool: usize,
+    pub reconstruction_noise: ReconstructionNoise,
+    pub scaling: Scaling,
     /// Losses are read back (and checked for divergence) every this many iterations.
     pub check_every: usize,
     pub seed: u64,
@@ -91,7 +119,11 @@ impl Config {
             lambda_rec: 50.0,
             lambda_contact: 5.0,
             lambda_coherence: 0.0,
+            fresh_fakes: false,
+            replay: 0,
             pool: 16,
+            reconstruction_noise: ReconstructionNoise::SampleLike,
+            scaling: Scaling::PerChannel,
             check_every: 10,
             seed: 0,
         }

@@ -30,7 +30,7 @@ impl Gan {
         let targets = pyramid::target_lengths(&self.lengths, frames);
         let start = keep_structure.min(self.generators.len() - 1);
         let mut rng = Rng::new(seed);
-        let noise = rng.noise_map(self.channels, targets[start]);
+        let noise = scaled(&rng.noise_map(self.channels, targets[start]), self.amplitudes[start]);
         self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await
     }
 
@@ -39,8 +39,8 @@ impl Gan {
         self.synthesise(device, &self.lengths, 0, &self.z_star, None).await
     }
 
-    /// `fine` draws the noise of the levels above `start`; `None` gives them zeros (the
-    /// reconstruction's noise).
+    /// `noise` is the first level's input; `fine` draws the noise of the levels above `start`;
+    /// `None` gives them zeros (the reconstruction's noise).
     async fn synthesise(
         &self,
         device: &Device,
@@ -52,7 +52,7 @@ impl Gan {
         let trained = self.generators.len();
         let c = self.channels;
         let frames = *targets.last().unwrap();
-        let noise = upload(&scaled(noise, self.amplitudes[start]), c, targets[start], device);
+        let noise = upload(noise, c, targets[start], device);
         let mut x = if start == 0 {
             residual(&self.generator(0, device), noise, None)
         } else {
@@ -88,7 +88,7 @@ mod tests {
         let data = (0..frames)
             .flat_map(|t| (0..channels).map(move |c| (t as f32 * (0.15 + 0.04 * c as f32) + c as f32).sin()))
             .collect();
-        TrainData { frames, channels, data, contact: None }
+        TrainData { frames, channels, data, contact: None, rotation_channels: 0 }
     }
 
     #[test]

@@ -41,6 +41,6 @@ pub mod rng;
 pub mod train;
 
 pub use clip::{GenerateOptions, Model, Prepared};
-pub use config::{Config, Preset};
+pub use config::{Config, Preset, ReconstructionNoise, Scaling};
 pub use model::Gan;
 pub use train::{Losses, Progress, TrainData, TrainError, Trainer};

@@ -17,8 +17,9 @@ pub struct Normalisation {
 const STD_FLOOR: f32 = 1e-2;
 
 impl Normalisation {
-    /// Fits on `frames × channels` data.
-    pub fn fit(data: &[f32], frames: usize, channels: usize) -> Self {
+    /// Fits on `frames × channels` data; with `shared`, the first `shared` channels get one
+    /// common spread (the root mean square of their spreads).
+    pub fn fit(data: &[f32], frames: usize, channels: usize, shared: usize) -> Self {
         let mut mean = vec![0f64; channels];
         let mut sq = vec![0f64; channels];
         for row in data.chunks(channels) {
@@ -29,11 +30,13 @@ impl Normalisation {
         }
         let n = frames.max(1) as f64;
         let mean: Vec<f32> = mean.iter().map(|m| (m / n) as f32).collect();
-        let std = sq
-            .iter()
-            .zip(&mean)
-            .map(|(s, &m)| ((s / n - (m as f64) * (m as f64)).max(0.0).sqrt() as f32).max(STD_FLOOR))
-            .collect();
+        let variance: Vec<f64> = sq.iter().zip(&mean).map(|(s, &m)| (s / n - (m as f64) * (m as f64)).max(0.0)).collect();
+        let mut std: Vec<f32> = variance.iter().map(|v| (v.sqrt() as f32).max(STD_FLOOR)).collect();
+        let shared = shared.min(channels);
+        if shared > 0 {
+            let common = ((variance[..shared].iter().sum::<f64>() / shared as f64).sqrt() as f32).max(STD_FLOOR);
+            std[..shared].fill(common);
+        }
         Normalisation { mean, std }
     }
 
@@ -65,7 +68,7 @@ pub struct Gan {
     pub norm: Normalisation,
     /// Normalised original at the finest level, channel-major.
     pub original: Vec<f32>,
-    /// The fixed noise map (unit variance) that reconstructs the original at level 0.
+    /// The fixed level-0 input (at the scale it is used) that reconstructs the original.
     pub z_star: Vec<f32>,
     /// Trained generators, coarsest first.
     pub generators: Vec<LevelWeights>,

@@ -28,33 +28,27 @@ pub fn target_lengths(lengths: &[usize], target: usize) -> Vec<usize> {
     out
 }
 
-/// `from × to` matrix `M` with `y = x · M` resampling rows of `x` linearly in time; the first
-/// and last frames map onto each other so a clip's ends are kept.
-pub fn resample_matrix(from: usize, to: usize) -> Vec<f32> {
-    let mut m = vec![0.0; from * to];
-    for j in 0..to {
-        let s = if to == 1 || from == 1 { 0.0 } else { j as f64 * (from - 1) as f64 / (to - 1) as f64 };
-        let i0 = (s.floor() as usize).min(from - 1);
-        let i1 = (i0 + 1).min(from - 1);
-        let w = (s - i0 as f64) as f32;
-        m[i0 * to + j] += 1.0 - w;
-        m[i1 * to + j] += w;
-    }
-    m
+/// Where each of the `to` output frames of a `from → to` linear resampling in time reads: two
+/// neighbouring input frames and the weight of the second. The first and last frames map onto
+/// each other so a clip's ends are kept. Two taps per output frame keep memory linear in the
+/// clip's length (a dense matrix would be `from × to`).
+pub fn taps(from: usize, to: usize) -> Vec<(usize, usize, f32)> {
+    (0..to)
+        .map(|j| {
+            let s = if to == 1 || from <= 1 { 0.0 } else { j as f64 * (from - 1) as f64 / (to - 1) as f64 };
+            let i0 = (s.floor() as usize).min(from.saturating_sub(1));
+            let i1 = (i0 + 1).min(from.saturating_sub(1));
+            (i0, i1, (s - i0 as f64) as f32)
+        })
+        .collect()
 }
 
 /// Resamples a `channels × from` matrix to `channels × to`.
 pub fn resample(data: &[f32], channels: usize, from: usize, to: usize) -> Vec<f32> {
-    let m = resample_matrix(from, to);
-    let mut out = vec![0.0; channels * to];
-    for c in 0..channels {
-        let row = &data[c * from..(c + 1) * from];
-        let dst = &mut out[c * to..(c + 1) * to];
-        for (i, &x) in row.iter().enumerate() {
-            for (d, &w) in dst.iter_mut().zip(&m[i * to..(i + 1) * to]) {
-                *d += x * w;
-            }
-        }
+    let taps = taps(from, to);
+    let mut out = Vec::with_capacity(channels * to);
+    for row in data.chunks_exact(from).take(channels) {
+        out.extend(taps.iter().map(|&(i0, i1, w)| row[i0] * (1.0 - w) + row[i1] * w));
     }
     out
 }

@@ -1,7 +1,7 @@
 //! Level-by-level training, advanced in bounded chunks so a UI can yield, show progress and cancel.
 
 use web_time::Instant;
-use super::config::Config;
+use super::config::{Config, ReconstructionNoise, Scaling};
 use super::contact::{ContactLayout, ContactLoss};
 use super::losses;
 use super::model::{Gan, LevelWeights, Normalisation};
@@ -19,6 +19,8 @@ pub struct TrainData {
     pub channels: usize,
     pub data: Vec<f32>,
     pub contact: Option<ContactLayout>,
+    /// The first this many channels are rotations ([`Scaling::SharedRotations`] scales them as one).
+    pub rotation_channels: usize,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -114,6 +116,10 @@ pub struct Trainer {
     rec_input: Option<Tensor<3>>,
     /// Samples from the trained levels, brought up to the current level.
     pool: Vec<Tensor<3>>,
+    /// The trained generators on the device, and resampling from each level to the next, for
+    /// fresh coarser samples (`Config::pool` = 0).
+    frozen: Vec<Net>,
+    upsamplers: Vec<Upsampler>,
     run: Option<LevelRun>,
     rng: Rng,
     elapsed: f64,
@@ -141,6 +147,8 @@ struct LevelRun {
     opt_d: ModuleOptimizer,
     real: Tensor<3>,
     rec_noise: Tensor<3>,
+    /// Past fakes for the critic (`Config::replay`).
+    replay: Vec<Tensor<3>>,
     /// Sum of the loss vectors since the last check, and how many.
     pending: Option<Tensor<1>>,
     pending_count: usize,
@@ -149,7 +157,7 @@ struct LevelRun {
 
 impl Trainer {
     pub fn new(data: TrainData, config: Config, device: &Device) -> Result<Trainer, TrainError> {
-        let TrainData { frames, channels, data, contact } = data;
+        let TrainData { frames, channels, data, contact, rotation_channels } = data;
         if channels == 0 || frames < 8 {
             return Err(TrainError::BadInput(format!("needs at least 8 frames and 1 channel, got {frames} × {channels}")));
         }
@@ -159,15 +167,23 @@ impl Trainer {
         if data.iter().any(|v| !v.is_finite()) {
             return Err(TrainError::BadInput("non-finite feature values".into()));
         }
-        let norm = Normalisation::fit(&data, frames, channels);
+        let shared = match config.scaling {
+            Scaling::PerChannel => 0,
+            Scaling::SharedRotations => rotation_channels,
+        };
+        let norm = Normalisation::fit(&data, frames, channels, shared);
         let contact = contact.map(|layout| ContactLoss::new(layout, norm.mean.clone(), norm.std.clone()));
         let normalised = pyramid::to_channel_major(&norm.apply(&data), frames, channels);
         let lengths = pyramid::level_lengths(frames, config.coarsest_ratio, config.growth);
         let levels = pyramid::build_levels(&normalised, channels, &lengths);
         let amplitudes = pyramid::amplitudes(&levels, channels);
         let rng = Rng::new(config.seed);
-        let z_star = stream(config.seed, u64::MAX).noise_map(channels, lengths[0]);
-        let pool = vec![];
+        let mut z_rng = stream(config.seed, u64::MAX);
+        let z_star = match config.reconstruction_noise {
+            ReconstructionNoise::SampleLike => scaled(&z_rng.noise_map(channels, lengths[0]), amplitudes[0]),
+            ReconstructionNoise::PerChannel => z_rng.normals(channels * lengths[0]),
+        };
+        let upsamplers = lengths.windows(2).map(|w| Upsampler::new(w[0], w[1], &device.clone().autodiff())).collect();
         Ok(Trainer {
             device: device.clone().autodiff(),
             channels,
@@ -180,7 +196,9 @@ impl Trainer {
             trained: vec![],
             last_critic: None,
             rec_input: None,
-            pool,
+            pool: vec![],
+            frozen: vec![],
+            upsamplers,
             run: None,
             rng,
             elapsed: 0.0,
@@ -212,7 +230,15 @@ impl Trainer {
             }
             let level_done = {
                 let run = self.run.as_mut().unwrap();
-                let losses = Self::iterate(run, &self.config, &self.amplitudes, &self.pool, &self.contact, &self.device, &mut self.rng);
+                let inputs = Inputs {
+                    channels: self.channels,
+                    lengths: &self.lengths,
+                    amplitudes: &self.amplitudes,
+                    pool: &self.pool,
+                    frozen: &self.frozen,
+                    upsamplers: &self.upsamplers,
+                };
+                let losses = Self::iterate(run, &self.config, inputs, &self.contact, &self.device, &mut self.rng);
                 run.pending = Some(match run.pending.take() {
                     Some(sum) => sum + losses,
                     None => losses,
@@ -305,7 +331,7 @@ impl Trainer {
         let real = upload(&self.levels[level], self.channels, frames, device);
         let rec_noise = match &self.rec_input {
             Some(t) => t.clone(),
-            None => upload(&scaled(&self.z_star, self.amplitudes[0]), self.channels, frames, device),
+            None => upload(&self.z_star, self.channels, frames, device),
         };
         let opt = || AdamConfig::new().init();
         let good = Snapshot { g: g.clone(), d: d.clone(), opt_g: opt(), opt_d: opt(), iteration: 0, rng: self.rng.clone() };
@@ -319,6 +345,7 @@ impl Trainer {
             opt_d: opt(),
             real,
             rec_noise,
+            replay: vec![],
             pending: None,
             pending_count: 0,
             good,
@@ -327,26 +354,15 @@ impl Trainer {
 
     /// One iteration: `critic_steps` critic updates, then one generator update with the
     /// adversarial, reconstruction and contact losses. Returns the losses on the device.
-    fn iterate(
-        run: &mut LevelRun,
-        config: &Config,
-        amplitudes: &[f32],
-        pool: &[Tensor<3>],
-        contact: &Option<ContactLoss>,
-        device: &Device,
-        rng: &mut Rng,
-    ) -> Tensor<1> {
-        let [_, channels, frames] = run.real.dims();
-        let noise = upload(&scaled(&rng.noise_map(channels, frames), amplitudes[run.level]), channels, frames, device);
-        let prev = (!pool.is_empty()).then(|| pool[rng.below(pool.len())].clone());
-        let fake = residual(&run.g, noise, prev);
-        let fake_const = fake.clone().detach();
-
+    fn iterate(run: &mut LevelRun, config: &Config, inputs: Inputs, contact: &Option<ContactLoss>, device: &Device, rng: &mut Rng) -> Tensor<1> {
+        let fake = inputs.fake(&run.g, run.level, rng, device);
         let mut critic_loss = Tensor::zeros([1], device);
-        for _ in 0..config.critic_steps {
+        for step in 0..config.critic_steps {
+            let seen = if config.fresh_fakes && step > 0 { inputs.fake(&run.g, run.level, rng, device) } else { fake.clone() };
+            let seen = replay(&mut run.replay, config.replay, seen.detach(), rng);
             let d_real = run.d.forward(run.real.clone()).mean();
-            let d_fake = run.d.forward(fake_const.clone()).mean();
-            let gp = gradient_penalty(&run.d, run.real.clone(), fake_const.clone(), rng.unit());
+            let d_fake = run.d.forward(seen.clone()).mean();
+            let gp = gradient_penalty(&run.d, run.real.clone(), seen, rng.unit());
             let loss = (d_fake - d_real).mul_scalar(0.5) + gp.mul_scalar(config.lambda_gp);
             critic_loss = loss.clone().detach();
             let grads = GradientsParams::from_grads(loss.backward(), &run.d);
@@ -428,8 +444,10 @@ impl Trainer {
     /// The next level's inputs from trained level `level`'s generator: the reconstruction of
     /// z* and a fresh pool of samples, both brought up to the next level's length.
     fn advance_inputs(&mut self, g: &Net, level: usize) {
+        self.frozen.push(g.clone());
         if level + 1 == self.lengths.len() {
             self.pool.clear();
+            self.frozen.clear();
             self.rec_input = None;
             return;
         }
@@ -437,7 +455,7 @@ impl Trainer {
         let up = Upsampler::new(from, to, &self.device);
         let rec = match self.rec_input.take() {
             Some(prev) => residual(g, Tensor::zeros([1, self.channels, from], &self.device), Some(prev)),
-            None => residual(g, upload(&scaled(&self.z_star, self.amplitudes[0]), self.channels, from, &self.device), None),
+            None => residual(g, upload(&self.z_star, self.channels, from, &self.device), None),
         };
         self.rec_input = Some(up.apply(rec.detach()));
         let amp = self.amplitudes[level];
@@ -458,6 +476,8 @@ impl Trainer {
         self.run = None;
         self.rec_input = None;
         self.pool.clear();
+        self.frozen.clear();
+        self.upsamplers = self.lengths.windows(2).map(|w| Upsampler::new(w[0], w[1], &self.device)).collect();
         let widths = self.widths(self.channels);
         for level in 0..self.trained.len() {
             let g = Net::from_values(&self.trained[level].0, &widths, &self.device).no_grad();
@@ -475,25 +495,90 @@ pub fn residual(g: &Net, noise: Tensor<3>, prev: Option<Tensor<3>>) -> Tensor<3>
     }
 }
 
+/// What a level's generator is fed besides its own noise: coarser samples, from a pool drawn
+/// when the level started or fresh through the frozen levels below.
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    channels: usize,
+    lengths: &'a [usize],
+    amplitudes: &'a [f32],
+    pool: &'a [Tensor<3>],
+    frozen: &'a [Net],
+    upsamplers: &'a [Upsampler],
+}
+
+impl Inputs<'_> {
+    fn noise(&self, level: usize, rng: &mut Rng, device: &Device) -> Tensor<3> {
+        let (c, frames) = (self.channels, self.lengths[level]);
+        upload(&scaled(&rng.noise_map(c, frames), self.amplitudes[level]), c, frames, device)
+    }
+
+    /// A coarser sample brought up to `level` (none at level 0).
+    fn coarser(&self, level: usize, rng: &mut Rng, device: &Device) -> Option<Tensor<3>> {
+        if level == 0 {
+            return None;
+        }
+        if !self.pool.is_empty() {
+            return Some(self.pool[rng.below(self.pool.len())].clone());
+        }
+        let mut x = None;
+        for (k, g) in self.frozen.iter().enumerate().take(level) {
+            let noise = self.noise(k, rng, device);
+            x = Some(self.upsamplers[k].apply(residual(g, noise, x).detach()));
+        }
+        x
+    }
+
+    /// A fake at `level` from fresh noise, on the tape of `g`.
+    fn fake(&self, g: &Net, level: usize, rng: &mut Rng, device: &Device) -> Tensor<3> {
+        let noise = self.noise(level, rng, device);
+        let prev = self.coarser(level, rng, device);
+        residual(g, noise, prev)
+    }
+}
+
+/// GANimator's image pool for the critic: while not full, a fake is kept and used; after that,
+/// half the time a random kept fake is used instead and replaced by the new one.
+fn replay(kept: &mut Vec<Tensor<3>>, capacity: usize, fake: Tensor<3>, rng: &mut Rng) -> Tensor<3> {
+    if capacity == 0 {
+        return fake;
+    }
+    if kept.len() < capacity {
+        kept.push(fake.clone());
+        return fake;
+    }
+    if rng.unit() < 0.5 {
+        let i = rng.below(kept.len());
+        return std::mem::replace(&mut kept[i], fake);
+    }
+    fake
+}
+
 pub fn scaled(values: &[f32], by: f32) -> Vec<f32> {
     values.iter().map(|v| v * by).collect()
 }
 
-/// Linear resampling in time on the device (a fixed matrix, so it is differentiable too).
+/// Linear resampling in time on the device: two gathers and a blend (differentiable, and memory
+/// linear in the length).
 pub struct Upsampler {
-    matrix: Tensor<2>,
-    to: usize,
+    first: Tensor<1, Int>,
+    second: Tensor<1, Int>,
+    weight: Tensor<3>,
 }
 
 impl Upsampler {
     pub fn new(from: usize, to: usize, device: &Device) -> Self {
-        let m = pyramid::resample_matrix(from, to);
-        Upsampler { matrix: Tensor::from_data(TensorData::new(m, [from, to]), device), to }
+        let taps = pyramid::taps(from, to);
+        let index = |pick: fn(&(usize, usize, f32)) -> usize| {
+            Tensor::from_ints(TensorData::new(taps.iter().map(|t| pick(t) as i32).collect::<Vec<_>>(), [to]), device)
+        };
+        let weight = TensorData::new(taps.iter().map(|t| t.2).collect::<Vec<_>>(), [1, 1, to]);
+        Upsampler { first: index(|t| t.0), second: index(|t| t.1), weight: Tensor::from_data(weight, device) }
     }
 
     pub fn apply(&self, x: Tensor<3>) -> Tensor<3> {
-        let [b, c, t] = x.dims();
-        x.reshape([b * c, t]).matmul(self.matrix.clone()).reshape([b, c, self.to])
+        let (a, b) = (x.clone().select(2, self.first.clone()), x.select(2, self.second.clone()));
+        a.clone() + (b - a) * self.weight.clone()
     }
 }
 
@@ -508,7 +593,7 @@ mod tests {
         let data = (0..frames)
             .flat_map(|t| (0..channels).map(move |c| ((t as f32) * 0.2 * (c + 1) as f32).sin() * (1.0 + c as f32)))
             .collect();
-        TrainData { frames, channels, data, contact: None }
+        TrainData { frames, channels, data, contact: None, rotation_channels: 0 }
     }
 
     pub fn tiny_config() -> Config {
