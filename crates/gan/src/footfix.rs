@@ -105,3 +105,71 @@ fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], hip_parent: Quat, target: Vec3)
         (world[0].inverse() * knee_world).normalize(),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use motif_motion::contacts::{contact_labels, find_feet_in};
+    use motif_motion::features::FeatureOptions;
+
+    /// Per contact run of each foot the fix moves: how far the ankle strays from where the run
+    /// started (the largest distance over the run).
+    fn run_drifts(motion: &Motion, feet: &[usize], contacts: &[bool]) -> Vec<f32> {
+        let (frames, n) = (motion.frames(), motion.skeleton.len());
+        let positions = motion.world_positions();
+        let mut drifts = Vec::new();
+        for (k, &foot) in feet.iter().enumerate() {
+            let knee = motion.skeleton.parent(foot);
+            if knee.is_some_and(|knee| feet.contains(&knee) || motion.skeleton.parent(knee).is_some_and(|hip| feet.contains(&hip))) {
+                continue;
+            }
+            let mut t = 0;
+            while t < frames {
+                let start = t;
+                while t < frames && contacts[t * feet.len() + k] {
+                    t += 1;
+                }
+                if t > start {
+                    let from = positions[start * n + foot];
+                    drifts.push((start..t).map(|f| positions[f * n + foot].distance(from)).fold(0.0, f32::max));
+                }
+                t += 1;
+            }
+        }
+        drifts
+    }
+
+    #[test]
+    fn holds_the_shared_walks_planted_feet() {
+        let Some(text) = motif_testdata::text("cmu_12_01_walk_pybvh.bvh") else { return };
+        let walk = Motion::from_bvh(&motif_bvh::read(&text).unwrap());
+        let feet = find_feet_in(&walk);
+        let contacts = contact_labels(&walk, &feet, FeatureOptions::default().contact_speed);
+        let height = walk.skeleton.height();
+        // As captured, and with the body dragged forward half a percent of its height a frame so
+        // every planted foot slides and the IK has to bend the legs.
+        let mut dragged = walk.clone();
+        let n = walk.skeleton.len();
+        for t in 0..walk.frames() {
+            dragged.translations[t * n].z += 0.005 * height * t as f32;
+        }
+        for (name, input) in [("as captured", walk), ("dragged", dragged)] {
+            let mut fixed = input.clone();
+            fix_foot_skate(&mut fixed, &feet, &contacts);
+            let [before, after] = [&input, &fixed].map(|m| run_drifts(m, &feet, &contacts));
+            let mean = |d: &[f32]| d.iter().sum::<f32>() / d.len() as f32 / height;
+            let max = |d: &[f32]| d.iter().copied().fold(0.0, f32::max) / height;
+            eprintln!(
+                "{name}: {} runs, drift per run in skeleton heights: mean {:.2e} -> {:.2e}, max {:.2e} -> {:.2e}",
+                after.len(),
+                mean(&before),
+                mean(&after),
+                max(&before),
+                max(&after)
+            );
+            assert!(!after.is_empty());
+            // The ends of a stance are out of the leg's reach from the run's mean, so some drift stays.
+            assert!(mean(&after) < 0.7 * mean(&before) && max(&after) < max(&before), "{name}: the fix does not hold the feet");
+        }
+    }
+}
