@@ -12,9 +12,10 @@
 //! each boundary.
 
 use motif_bvh::{Bvh, Channel, Joint};
+use motif_motion::ik::{self, TwoBone};
 use motif_motion::{Motion, Skeleton, forward_kinematics};
 use motif_motion::rng::Rng;
-use glam::{Mat3, Quat, Vec2, Vec3};
+use glam::{Quat, Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 use std::ops::Range;
 
@@ -826,39 +827,20 @@ impl<'a> Frame<'a> {
     }
 
     /// Poses a two-bone limb from its root joint's world position (posed parents, limb not yet)
-    /// so the middle joint and the end land where `two_bone` says. Returns the lower bone's
+    /// so the middle joint and the end land where [`ik::two_bone`] says. Returns the lower bone's
     /// world rotation.
     fn solve_limb(&mut self, [upper, lower, end]: [usize; 3], target: Vec3, pole: Vec3, rest_pole: Vec3) -> Quat {
         let root = self.world_position[upper];
-        let (mid, tip, hinge) = two_bone(root, target, self.bone(lower), self.bone(end), pole);
+        let TwoBone { mid, end: tip, hinge } = ik::two_bone(root, target, [self.bone(lower), self.bone(end)], pole);
         let rest_hinge = self.rest_hinge(lower, rest_pole);
         let rest = |child: usize| self.translation[child].normalize();
-        let upper_world = aim(rest(lower), rest_hinge, (mid - root).normalize(), hinge);
-        let lower_world = aim(rest(end), rest_hinge, (tip - mid).normalize(), hinge);
+        let upper_world = ik::aim(rest(lower), rest_hinge, (mid - root).normalize(), hinge);
+        let lower_world = ik::aim(rest(end), rest_hinge, (tip - mid).normalize(), hinge);
         let parent = self.skeleton.joints[upper].parent.map_or(Quat::IDENTITY, |p| self.world_rotation[p]);
         self.local[upper] = (parent.inverse() * upper_world).normalize();
         self.local[lower] = (upper_world.inverse() * lower_world).normalize();
         lower_world
     }
-}
-
-/// The rotation taking the rest frame (bone direction, hinge axis) onto the posed one.
-fn aim(rest_dir: Vec3, rest_hinge: Vec3, dir: Vec3, hinge: Vec3) -> Quat {
-    let frame = |d: Vec3, h: Vec3| Mat3::from_cols(d, h, d.cross(h));
-    Quat::from_mat3(&(frame(dir, hinge) * frame(rest_dir, rest_hinge).transpose())).normalize()
-}
-
-/// Solves a two-bone chain (upper bone `a`, lower bone `b`) from `root` towards `target`,
-/// bending towards `pole`. Returns the middle joint's position, the end's (the target, or as
-/// near as the chain reaches) and the hinge axis, perpendicular to both bones.
-fn two_bone(root: Vec3, target: Vec3, a: f32, b: f32, pole: Vec3) -> (Vec3, Vec3, Vec3) {
-    let to = target - root;
-    let u = to.try_normalize().unwrap_or(Vec3::NEG_Y);
-    let d = to.length().clamp((a - b).abs() + 1e-3, (a + b) * (1.0 - 1e-4));
-    let x = (a * a - b * b + d * d) / (2.0 * d);
-    let r = (a * a - x * x).max(0.0).sqrt();
-    let v = (pole - u * pole.dot(u)).try_normalize().unwrap_or_else(|| u.any_orthonormal_vector());
-    (root + u * x + v * r, root + u * d, u.cross(v))
 }
 
 /// Local rotation from pitch (x), yaw (y) and roll (z) in the Pose convention.
@@ -1158,18 +1140,5 @@ mod tests {
         }
         assert!(smooth_min(1.0, 5.0, 3.0) == 1.0);
         assert!(smooth_min(2.0, 2.0, 3.0) < 2.0);
-    }
-
-    #[test]
-    fn two_bone_reaches_reachable_targets() {
-        let (root, target) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(20.0, -30.0, 10.0));
-        let (mid, end, hinge) = two_bone(root, target, 30.0, 25.0, Vec3::Z);
-        assert!(end.distance(target) < 1e-3);
-        assert!((mid.distance(root) - 30.0).abs() < 1e-3);
-        assert!((mid.distance(end) - 25.0).abs() < 1e-3);
-        assert!(hinge.dot(mid - root).abs() < 1e-3 && hinge.dot(end - mid).abs() < 1e-3);
-        // Out of reach: the chain points straight at the target.
-        let (_, end, _) = two_bone(root, root + Vec3::X * 100.0, 30.0, 25.0, Vec3::Z);
-        assert!((end - root).normalize().distance(Vec3::X) < 1e-5);
     }
 }

@@ -1,8 +1,8 @@
 //! Foot-skate cleanup: while a foot's contact label is on, hold it at the contact run's mean
-//! position with a two-bone leg IK (hip, knee, ankle), blending in and out with a smoothstep over
-//! a few frames. Runs on the host in milliseconds.
+//! position with a two-bone leg IK (hip, knee, ankle; [`motif_motion::ik`]), blending in and out
+//! with a smoothstep over a few frames. Runs on the host in milliseconds.
 
-use motif_motion::Motion;
+use motif_motion::{Motion, ik};
 use glam::{Quat, Vec3};
 
 /// Frames over which a plant blends in before and out after a contact run.
@@ -80,29 +80,26 @@ fn smoothstep(x: f32) -> f32 {
 }
 
 /// New local rotations of hip and knee that put the ankle at `target` (as near as the leg's
-/// length allows), keeping the knee in its current bending plane.
+/// length allows), keeping the knee's hinge as near its current axis as the new leg allows.
 fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], hip_parent: Quat, target: Vec3) -> (Quat, Quat) {
     let [h, k, a] = pos;
     let (l1, l2) = ((k - h).length(), (a - k).length());
-    let hip_local = (hip_parent.inverse() * world[0]).normalize();
-    let knee_local = (world[0].inverse() * world[1]).normalize();
     if l1 < 1e-6 || l2 < 1e-6 {
-        return (hip_local, knee_local);
+        return ((hip_parent.inverse() * world[0]).normalize(), (world[0].inverse() * world[1]).normalize());
     }
-    let reach = (target - h).length().clamp((l1 - l2).abs() + 1e-4, l1 + l2 - 1e-4);
-    let (u, v) = ((h - k) / l1, (a - k) / l2);
-    let current = u.dot(v).clamp(-1.0, 1.0).acos();
-    let wanted = ((l1 * l1 + l2 * l2 - reach * reach) / (2.0 * l1 * l2)).clamp(-1.0, 1.0).acos();
-    // Bend about the plane's normal; a straight leg bends about the knee's own x axis.
-    let normal = u.cross(v).try_normalize().unwrap_or_else(|| world[1] * Vec3::X);
-    let bend = Quat::from_axis_angle(normal, wanted - current);
-    let knee_world = (bend * world[1]).normalize();
-    let ankle = k + bend * (a - k);
-    let swing = Quat::from_rotation_arc((ankle - h).normalize_or(Vec3::Y), (target - h).normalize_or(Vec3::Y));
-    let hip_world = (swing * world[0]).normalize();
+    let (thigh, shin) = ((k - h) / l1, (a - k) / l2);
+    // Oriented as `ik::two_bone` gives it. A leg too straight for the cross product to be
+    // precise bends about the knee's own x axis.
+    let bent = shin.cross(thigh);
+    let hinge = if bent.length() > 1e-3 { bent.normalize() } else { world[1] * Vec3::X };
+    // Exactly across each bone, or `aim` would shear.
+    let across = |bone: Vec3| hinge.reject_from_normalized(bone).try_normalize().unwrap_or_else(|| bone.any_orthonormal_vector());
+    let leg = ik::two_bone(h, target, [l1, l2], hinge.cross(target - h));
+    let hip_world = ik::aim(thigh, across(thigh), (leg.mid - h).normalize(), leg.hinge) * world[0];
+    let knee_world = ik::aim(shin, across(shin), (leg.end - leg.mid).normalize(), leg.hinge) * world[1];
     (
         (hip_parent.inverse() * hip_world).normalize(),
-        (world[0].inverse() * knee_world).normalize(),
+        (hip_world.inverse() * knee_world).normalize(),
     )
 }
 
@@ -160,7 +157,7 @@ mod tests {
             let mean = |d: &[f32]| d.iter().sum::<f32>() / d.len() as f32 / height;
             let max = |d: &[f32]| d.iter().copied().fold(0.0, f32::max) / height;
             eprintln!(
-                "{name}: {} runs, drift per run in skeleton heights: mean {:.2e} -> {:.2e}, max {:.2e} -> {:.2e}",
+                "{name}: {} runs, drift per run in skeleton heights: mean {:.3e} -> {:.3e}, max {:.3e} -> {:.3e}",
                 after.len(),
                 mean(&before),
                 mean(&after),

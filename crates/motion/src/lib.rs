@@ -9,6 +9,7 @@ mod convert;
 pub mod contacts;
 pub mod features;
 mod fk;
+pub mod ik;
 pub mod resample;
 mod reference_pose;
 pub mod rng;

@@ -1,0 +1,66 @@
+//! Inverse kinematics in two steps: a solver says where a chain's joints go so that its end
+//! reaches a target ([`two_bone`], analytic, for legs and arms), then [`aim`] turns each bone from
+//! a known frame onto its new one. A solver for longer chains would sit beside [`two_bone`],
+//! return positions and hinges the same way, and share [`aim`].
+
+use glam::{Mat3, Quat, Vec3};
+
+/// A solved two-bone chain (hip-knee-ankle, shoulder-elbow-wrist).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoBone {
+    /// The middle joint: knee or elbow.
+    pub mid: Vec3,
+    /// The end: the target, or as near as the chain reaches.
+    pub end: Vec3,
+    /// The axis the middle joint bends about, perpendicular to both bones.
+    pub hinge: Vec3,
+}
+
+/// Solves a chain of bones `[upper, lower]` long from `root` towards `target`, bending towards
+/// `pole` (any point or direction off the root-target line; only its part across that line counts).
+pub fn two_bone(root: Vec3, target: Vec3, [a, b]: [f32; 2], pole: Vec3) -> TwoBone {
+    let to = target - root;
+    let u = to.try_normalize().unwrap_or(Vec3::NEG_Y);
+    // A hair short of straight and of folded: the middle joint stays on the pole's side.
+    let slack = 1e-6 * (a + b);
+    let d = to.length().clamp((a - b).abs() + slack, a + b - slack);
+    let x = (a * a - b * b + d * d) / (2.0 * d);
+    let r = (a * a - x * x).max(0.0).sqrt();
+    let v = (pole - u * pole.dot(u)).try_normalize().unwrap_or_else(|| u.any_orthonormal_vector());
+    TwoBone { mid: root + u * x + v * r, end: root + u * d, hinge: u.cross(v) }
+}
+
+/// The rotation taking a bone's frame (unit direction, unit hinge perpendicular to it) onto another.
+pub fn aim(from_dir: Vec3, from_hinge: Vec3, to_dir: Vec3, to_hinge: Vec3) -> Quat {
+    let frame = |d: Vec3, h: Vec3| Mat3::from_cols(d, h, d.cross(h));
+    Quat::from_mat3(&(frame(to_dir, to_hinge) * frame(from_dir, from_hinge).transpose())).normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_bone_reaches_reachable_targets() {
+        let (root, target) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(20.0, -30.0, 10.0));
+        let TwoBone { mid, end, hinge } = two_bone(root, target, [30.0, 25.0], Vec3::Z);
+        assert!(end.distance(target) < 1e-3);
+        assert!((mid.distance(root) - 30.0).abs() < 1e-3);
+        assert!((mid.distance(end) - 25.0).abs() < 1e-3);
+        assert!(hinge.dot(mid - root).abs() < 1e-3 && hinge.dot(end - mid).abs() < 1e-3);
+        // The middle joint bends towards the pole.
+        assert!((mid - root).dot(Vec3::Z) > 0.0);
+        // Out of reach: the chain points straight at the target.
+        let end = two_bone(root, root + Vec3::X * 100.0, [30.0, 25.0], Vec3::Z).end;
+        assert!((end - root).normalize().distance(Vec3::X) < 1e-5);
+    }
+
+    #[test]
+    fn aim_maps_one_frame_onto_the_other() {
+        let (dir, hinge) = (Vec3::new(1.0, 2.0, -0.5).normalize(), Vec3::new(0.3, 0.1, 1.0));
+        let hinge = (hinge - dir * hinge.dot(dir)).normalize();
+        let turn = Quat::from_euler(glam::EulerRot::ZYX, 0.4, -1.1, 2.0);
+        let q = aim(dir, hinge, turn * dir, turn * hinge);
+        assert!(q.angle_between(turn) < 1e-3, "{q} vs {turn}");
+    }
+}
