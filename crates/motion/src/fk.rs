@@ -5,6 +5,7 @@
 //! a joint without a parent takes its local transform as its world transform.
 
 use super::{Motion, Skeleton};
+use crate::skeleton::{extent, up_axis_of};
 use glam::{Quat, Vec3};
 
 /// World transforms of one pose: `rotations` and `translations` are local, one per joint;
@@ -59,24 +60,15 @@ impl Motion {
         self.world_transforms().0
     }
 
-    /// The world axis the character stands along: Y (1), as BVH intends, or Z (2) for clips
-    /// exported Z-up; whichever of the two the joints spread further along, on average over (up
-    /// to 64 evenly spaced) frames. A clip without frames uses its rest pose.
+    /// The world axis the character stands along, by `up_axis_of` the joints' extent summed
+    /// over (up to 64 evenly spaced) frames. A clip without frames uses its rest pose.
     pub fn up_axis(&self) -> usize {
         let (frames, n) = (self.frames(), self.skeleton.len());
         if frames == 0 {
             return self.skeleton.up_axis();
         }
         let positions = self.world_positions();
-        let mut spread = [0.0f32; 3];
-        for f in (0..frames).step_by(frames.div_ceil(64)) {
-            let pose = &positions[f * n..(f + 1) * n];
-            for (axis, total) in spread.iter_mut().enumerate() {
-                let (lo, hi) = pose.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
-                *total += hi - lo;
-            }
-        }
-        if spread[2] > spread[1] { 2 } else { 1 }
+        up_axis_of((0..frames).step_by(frames.div_ceil(64)).map(|f| extent(&positions[f * n..(f + 1) * n])).sum())
     }
 
     /// World positions of the end sites, row-major `frames × joints` (`None` where a joint has
@@ -121,5 +113,25 @@ mod tests {
         let end = motion.world_end_sites()[2].unwrap();
         assert!((end - Vec3::new(0.0, 3.5, -1.0)).length() < 1e-6);
         assert!(motion.world_end_sites()[0].is_none());
+    }
+
+    #[test]
+    fn up_axis_follows_the_frames_not_the_rest_pose() {
+        // Rest pose along Y; the root's rotation lays it along Z in every frame, as a Z-up export.
+        let s = skeleton(vec![
+            joint("root", None, [0.0; 3], &[Xrotation]),
+            joint("head", Some(0), [0.0, 1.0, 0.0], &[]),
+            joint("foot", Some(0), [0.1, -0.8, 0.0], &[]),
+        ]);
+        assert_eq!(s.up_axis(), 1);
+        let still = |root: Quat| Motion {
+            skeleton: s.clone(),
+            frame_time: 0.1,
+            rotations: [root, Quat::IDENTITY, Quat::IDENTITY].repeat(3),
+            translations: s.joints.iter().map(|j| j.offset).collect::<Vec<_>>().repeat(3),
+        };
+        assert_eq!(still(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)).up_axis(), 2);
+        assert_eq!(still(Quat::IDENTITY).up_axis(), 1);
+        assert_eq!(still(Quat::IDENTITY).slice(0..0).up_axis(), 1);
     }
 }

@@ -66,18 +66,12 @@ impl Skeleton {
     }
 
     fn rest_extent(&self, axis: usize) -> f32 {
-        let (low, high) = self
-            .rest_points()
-            .iter()
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
-        if high >= low { high - low } else { 0.0 }
+        extent(&self.rest_points())[axis]
     }
 
-    /// The axis the rest pose stands along: Y (1) as BVH intends, or Z (2) for the many rigs
-    /// exported Z-up (Blender, MakeHuman) and turned upright by the root's rotation; whichever of
-    /// the two the rest pose extends further along.
+    /// The axis the rest pose stands along, by `up_axis_of` its extent.
     pub fn up_axis(&self) -> usize {
-        if self.rest_extent(2) > self.rest_extent(1) { 2 } else { 1 }
+        up_axis_of(extent(&self.rest_points()))
     }
 
     /// A robust size of the character, used to scale thresholds and tolerances: the rest pose's
@@ -117,6 +111,19 @@ impl Skeleton {
         }
         best
     }
+}
+
+/// How far `points` spread along each world axis (zero for no points).
+pub(crate) fn extent(points: &[Vec3]) -> Vec3 {
+    let (low, high) = points.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    (high - low).max(Vec3::ZERO)
+}
+
+/// The axis a figure that spreads `extent` far along each world axis stands along: Y (1) as BVH
+/// intends, or Z (2) for the many rigs exported Z-up (Blender, MakeHuman) and turned upright by
+/// the root's rotation; whichever of the two it extends further along.
+pub(crate) fn up_axis_of(extent: Vec3) -> usize {
+    if extent.z > extent.y { 2 } else { 1 }
 }
 
 #[cfg(test)]
