@@ -1,8 +1,9 @@
 //! Ways to change a clip's length, side by side: the thesis's baselines and training-free motion
 //! matching. Each returns exactly the requested number of frames at the input's frame rate.
 //!
-//! The GAN (`motif_gan`) is the one method that needs training first; it joins [`Method`] as its
-//! own variant once its engine lands, so the CLI and the UI keep listing every method from here.
+//! The pyramid GAN is not among them: it needs training first and lives in `motif_gan`, on burn,
+//! which this burn-free crate does not depend on. The CLI and the app offer it beside these
+//! (`resize --method gan`; `compare` and the app's Compare table add its row).
 
 mod drop;
 pub mod matching;
