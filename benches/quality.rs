@@ -9,7 +9,7 @@
 //! Means ± standard deviation over training seeds.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [preset=balanced] [key=value ...]`, keys as in `Config` (critic, fresh, replay, pool, znoise=
+//! [preset=balanced] [save=DIR] [key=value ...]`, `save` keeps each trained model; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128).
 
 use burn::prelude::Device;
@@ -75,7 +75,7 @@ fn patch(m: &Metrics) -> [f64; 3] {
     [p.coverage, p.global_diversity, p.local_diversity].map(|v| v.unwrap_or(f64::NAN))
 }
 
-fn run(original: &Motion, config: Config, samples: u64) -> Run {
+fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::PathBuf>) -> Run {
     let device = Device::flex();
     let prepared = Prepared::new(original, FeatureOptions::default()).unwrap();
     let (start, cpu) = (Instant::now(), thread_cpu_seconds());
@@ -84,6 +84,9 @@ fn run(original: &Motion, config: Config, samples: u64) -> Run {
         pollster::block_on(trainer.step(50)).unwrap();
     }
     let model: Model = prepared.into_model(trainer.finish().unwrap());
+    if let Some(path) = save {
+        std::fs::write(&path, model.to_bytes()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    }
     let (train_s, train_cpu_s) = (start.elapsed().as_secs_f64(), thread_cpu_seconds() - cpu);
     let rec = pollster::block_on(model.reconstruct_async(&device)).unwrap();
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
@@ -158,6 +161,7 @@ fn mean_sd(values: impl Iterator<Item = f64>) -> String {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut clips, mut seeds, mut samples, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 4u64, 2usize);
+    let mut save = None;
     let mut config = Config::preset(Preset::Balanced);
     for arg in &args {
         let (key, value) = arg.split_once('=').unwrap_or_else(|| panic!("{arg}: expected key=value"));
@@ -166,6 +170,7 @@ fn main() {
             "seeds" => seeds = value.parse().unwrap(),
             "samples" => samples = value.parse().unwrap(),
             "jobs" => jobs = value.parse().unwrap(),
+            "save" => save = Some(std::path::PathBuf::from(value)),
             _ => configure(&mut config, key, value),
         }
     }
@@ -185,7 +190,8 @@ fn main() {
             scope.spawn(|| {
                 while let Some(&(clip, seed)) = work.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let (name, motion) = &loaded[clip];
-                    let r = run(motion, Config { seed, ..config.clone() }, samples);
+                    let path = save.as_ref().map(|dir| dir.join(format!("{name}-{seed}.model")));
+                    let r = run(motion, Config { seed, ..config.clone() }, samples, path);
                     println!(
                         "{name} seed {seed}: {:.1} s ({:.1} s CPU); floor {:.2}/{:.2}; 2x cov {:.1}% div {:.2}/{:.2} inter {:.2} skate {:.2} jitter {:.2} speed {:.2} drift {:.2} (raw div {:.2} skate {:.2}); 0.5x cov {:.1}% div {:.2}/{:.2} speed {:.2}",
                         r.train_s, r.train_cpu_s, r.floor[1], r.floor[2], r.long[0] * 100.0, r.long[1], r.long[2], r.inter, r.long[3], r.long[4], r.long[5], r.long[6],
