@@ -1,12 +1,15 @@
 //! BVH files: a raw, lossless view of the hierarchy and the channel values.
 //!
-//! `read` turns text into a [`Bvh`], `write` turns a [`Bvh`] back into text. Nothing here knows
-//! about rotations or skeleton maths: that is `motion`'s job.
+//! `read` turns text into a [`Bvh`] (`read_bytes` a file's bytes, whatever their encoding),
+//! `write` turns a [`Bvh`] back into text. Nothing here knows about rotations or skeleton maths:
+//! that is `motion`'s job.
 
+mod decode;
 mod error;
 mod read;
 mod write;
 
+pub use decode::{SNIFF_BYTES, read_bytes, sniff};
 pub use error::{ParseError, Warning};
 pub use read::read;
 pub use write::write;
