@@ -9,6 +9,7 @@ mod convert;
 pub mod contacts;
 pub mod features;
 mod fk;
+pub mod length;
 pub mod resample;
 mod reference_pose;
 pub mod rng;
@@ -55,7 +56,7 @@ impl Motion {
 
     /// Seconds from the first frame to the last.
     pub fn duration(&self) -> f64 {
-        self.frames().saturating_sub(1) as f64 * self.frame_time
+        length::duration(self.frames(), self.frame_time)
     }
 
     /// Local rotations of one frame, one per joint.

@@ -23,6 +23,12 @@ impl Motion {
         if first > 0.2 && first > 2.5 * largest_later { 1 } else { 0 }
     }
 
+    /// The performance's frames: what the engines train on, and what output lengths are measured
+    /// against ([`crate::length`]).
+    pub fn performance_frames(&self) -> usize {
+        self.frames() - self.performance_start()
+    }
+
     /// The motion without a leading reference pose (see [`Motion::performance_start`]).
     pub fn without_reference_pose(&self) -> Motion {
         match self.performance_start() {
@@ -47,5 +53,15 @@ mod tests {
             // At 30 fps too: the reference frame stays a jump, the performance stays smooth.
             assert_eq!(motion.resample_fps(30.0).performance_start(), expected, "{name} at 30 fps");
         }
+    }
+
+    #[test]
+    fn the_allowed_lengths_of_a_clip_with_a_reference_frame_leave_that_frame_out() {
+        let Some(text) = motif_testdata::text("cmu_12_01_walk_pybvh.bvh") else { return };
+        let motion = Motion::from_bvh(&bvh::read(&text).unwrap());
+        assert_eq!(motion.performance_frames(), motion.frames() - 1);
+        assert_eq!(crate::length::allowed(motion.performance_frames()), 131..=4184);
+        let most = crate::length::Length { unit: crate::length::Unit::Ratio, value: 8.0 };
+        assert_eq!(most.frames(motion.performance_frames(), motion.frame_time), Ok(4184));
     }
 }

@@ -2,6 +2,13 @@
 
 use super::Motion;
 
+/// The highest rate a clip is resampled to: above any capture system's, low enough that a typo
+/// cannot ask for gigabytes.
+pub const MAX_FPS: f64 = 1000.0;
+
+/// The most frames a resampled clip may have (over 9 hours at 30 fps).
+pub const MAX_FRAMES: usize = 1 << 20;
+
 impl Motion {
     /// The same clip at `fps` frames per second: frame k shows time k / fps, up to the clip's
     /// duration, so the motion keeps its speed. A 1-frame clip stays one frame.
@@ -11,12 +18,33 @@ impl Motion {
         if frames == 0 {
             return Motion { frame_time: 1.0 / fps, ..self.clone() };
         }
-        // Frame times are written rounded (0.0333333): a thousandth of a frame of slack keeps a
-        // duration that is a whole number of new frames from losing the last one.
-        let count = (self.duration() * fps + 1e-3).floor() as usize + 1;
+        let count = self.frames_at_fps(fps);
         let step = self.fps() / fps;
         let times: Vec<f64> = (0..count).map(|k| (k as f64 * step).min((frames - 1) as f64)).collect();
         self.sample(&times, 1.0 / fps)
+    }
+
+    /// How many frames [`Motion::resample_fps`] makes at `fps`.
+    pub fn frames_at_fps(&self, fps: f64) -> usize {
+        // Frame times are written rounded (0.0333333): a thousandth of a frame of slack keeps a
+        // duration that is a whole number of new frames from losing the last one.
+        if self.frames() == 0 { 0 } else { ((self.duration() * fps + 1e-3).floor() as usize).saturating_add(1) }
+    }
+
+    /// Why resampling to `fps` should not be tried, if it should not: a rate that is not a
+    /// positive number, above [`MAX_FPS`], or an output above [`MAX_FRAMES`] frames.
+    pub fn check_fps(&self, fps: f64) -> Result<(), String> {
+        if !(fps.is_finite() && fps > 0.0) {
+            return Err(format!("{fps} is not a positive frame rate"));
+        }
+        if fps > MAX_FPS {
+            return Err(format!("{fps} fps is above the {MAX_FPS} fps limit"));
+        }
+        let frames = self.frames_at_fps(fps);
+        if frames > MAX_FRAMES {
+            return Err(format!("{fps} fps would make {frames} frames, above the {MAX_FRAMES}-frame limit"));
+        }
+        Ok(())
     }
 
     /// The clip stretched or squeezed to `frames` frames over the same duration (first and last
@@ -100,6 +128,25 @@ mod tests {
         assert_eq!(odd.frames(), 48);
         assert_on_path(&odd);
         assert_on_path(&clip.resample_fps(240.0));
+    }
+
+    #[test]
+    fn rates_that_are_not_positive_or_too_high_are_refused() {
+        let clip = spin(121, 120.0);
+        for fps in [0.0, -30.0, f64::NAN, f64::INFINITY, 1e9] {
+            assert!(clip.check_fps(fps).is_err(), "{fps}");
+        }
+        assert_eq!(clip.check_fps(super::MAX_FPS), Ok(()));
+    }
+
+    #[test]
+    fn a_rate_that_makes_too_many_frames_is_refused() {
+        // 19 day-long frame steps are 1 641 601 frames at 1 fps.
+        let clip = Motion { frame_time: 86_400.0, ..spin(20, 1.0) };
+        assert!(clip.check_fps(1.0).unwrap_err().contains("frame limit"));
+        let huge = Motion { frame_time: 1e300, ..spin(2, 1.0) };
+        assert_eq!(huge.frames_at_fps(30.0), usize::MAX);
+        assert!(huge.check_fps(30.0).is_err());
     }
 
     #[test]
