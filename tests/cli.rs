@@ -121,3 +121,139 @@ fn eval_and_compare_print_the_metrics() {
     let out = motif(&["resize", file, "--frames", "50", "--method", "magic", "-o", resized.to_str().unwrap()]);
     assert!(String::from_utf8(out.stderr).unwrap().contains("unknown method \"magic\" (gan, resample, drop, seam, match)"));
 }
+
+/// Runs `motif` on a 40-frame clip (`{}` in `args` is its path); the one-line error it must fail with.
+fn refusal(args: &[&str]) -> String {
+    let path = scratch("bounded.bvh");
+    std::fs::write(&path, swinging(40)).unwrap();
+    let args: Vec<&str> = args.iter().map(|a| if *a == "{}" { path.to_str().unwrap() } else { a }).collect();
+    let out = motif(&args);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
+    stderr.trim_end().to_string()
+}
+
+#[test]
+fn convert_refuses_a_frame_rate_of_a_billion() {
+    let out = scratch("fast.bvh");
+    assert_eq!(refusal(&["convert", "{}", "-o", out.to_str().unwrap(), "--fps", "1e9"]), "motif: --fps: 1000000000 fps is above the 1000 fps limit");
+}
+
+#[test]
+fn convert_refuses_a_nan_frame_rate() {
+    let out = scratch("nan.bvh");
+    assert_eq!(refusal(&["convert", "{}", "-o", out.to_str().unwrap(), "--fps", "NaN"]), "motif: --fps: NaN is not a positive frame rate");
+}
+
+#[test]
+fn compare_refuses_a_ratio_of_a_million() {
+    assert_eq!(refusal(&["compare", "{}", "--ratio", "1e6", "--no-gan"]), "motif: --ratio: 1000000× is outside 0.25×–8×");
+}
+
+#[test]
+fn compare_refuses_zero_frames() {
+    assert_eq!(refusal(&["compare", "{}", "--frames", "0", "--no-gan"]), "motif: --frames: 0 frames is outside 0.25×–8× of the input's 40 (10–320 frames)");
+}
+
+#[test]
+fn compare_refuses_negative_seconds() {
+    assert_eq!(refusal(&["compare", "{}", "--seconds", "-1", "--no-gan"]), "motif: --seconds: -1 is negative");
+}
+
+#[test]
+fn resize_refuses_a_nan_ratio() {
+    let out = scratch("nan-ratio.bvh");
+    assert_eq!(refusal(&["resize", "{}", "--ratio", "nan", "--method", "drop", "-o", out.to_str().unwrap()]), "motif: --ratio: NaN is not a number");
+}
+
+#[test]
+fn resize_refuses_a_structure_level_past_the_finest() {
+    let out = scratch("structure.bvh");
+    let line = refusal(&["resize", "{}", "--ratio", "2", "--preset", "tiny", "--keep-structure", "99", "-o", out.to_str().unwrap()]);
+    assert!(line.starts_with("motif: --keep-structure: 99 is past the pyramid's finest level"), "{line}");
+}
+
+#[test]
+fn a_negative_seed_is_a_one_line_usage_error() {
+    let line = refusal(&["compare", "{}", "--ratio", "2", "--no-gan", "--seed", "-1"]);
+    assert!(line.starts_with("motif: invalid value '-1' for '--seed <SEED>'"), "{line}");
+}
+
+#[test]
+fn a_seed_past_u64_is_a_one_line_usage_error() {
+    let line = refusal(&["compare", "{}", "--ratio", "2", "--no-gan", "--seed", "18446744073709551616"]);
+    assert!(line.contains("'--seed <SEED>'") && line.contains("too large"), "{line}");
+}
+
+#[test]
+fn the_largest_seed_resizes() {
+    let path = scratch("seed-max-in.bvh");
+    std::fs::write(&path, swinging(40)).unwrap();
+    let output = scratch("seed-max.bvh");
+    let out = motif(&["resize", path.to_str().unwrap(), "--ratio", "2", "--method", "match", "--seed", "18446744073709551615", "-o", output.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(motif_bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap().frames(), 80);
+}
+
+#[test]
+fn a_ratio_of_exactly_a_quarter_resizes() {
+    // 0.25 × 41 rounds to 10, under the 11 frames a quarter allows: the end of the range still holds.
+    let path = scratch("quarter-in.bvh");
+    std::fs::write(&path, swinging(41)).unwrap();
+    let output = scratch("quarter.bvh");
+    let out = motif(&["resize", path.to_str().unwrap(), "--ratio", "0.25", "--method", "resample", "-o", output.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(motif_bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap().frames(), 11);
+}
+
+#[test]
+fn seconds_count_from_the_first_frame_to_the_last() {
+    let path = scratch("seconds-in.bvh");
+    std::fs::write(&path, swinging(40)).unwrap();
+    let out = motif(&["compare", path.to_str().unwrap(), "--seconds", "2", "--no-gan"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8(out.stdout).unwrap().contains("→ 61 frames"));
+}
+
+#[test]
+fn a_latin1_joint_name_is_read_with_a_warning() {
+    let path = scratch("latin1.bvh");
+    let bytes = swinging(40).replace("LeftFoot", "Pied_GAUCHE_\u{1}").into_bytes();
+    let bytes: Vec<u8> = bytes.into_iter().map(|b| if b == 1 { 0xe9 } else { b }).collect();
+    std::fs::write(&path, bytes).unwrap();
+    let out = motif(&["inspect", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8(out.stdout).unwrap().contains("Pied_GAUCHE_é"));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(stderr.starts_with(&format!("{}:6: warning: not UTF-8", path.display())), "{stderr}");
+}
+
+#[test]
+fn a_binary_file_is_not_a_bvh_file_on_line_1() {
+    let path = scratch("model.bin");
+    std::fs::write(&path, [0x4d, 0x4f, 0x54, 0x49, 0x46, 0, 0, 1, 2, 3]).unwrap();
+    let out = motif(&["inspect", path.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.trim_end(), format!("{}:1: not a BVH file (binary data: byte 0x00 at offset 5)", path.display()));
+}
+
+#[test]
+fn a_device_without_end_is_refused_at_once() {
+    let out = motif(&["inspect", "/dev/zero"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8(out.stderr).unwrap().starts_with("/dev/zero:1: not a BVH file (binary data"));
+}
+
+#[test]
+fn a_bvh_file_given_as_a_model_is_refused_in_one_line() {
+    let path = scratch("not-a-model-in.bvh");
+    std::fs::write(&path, swinging(40)).unwrap();
+    let output = scratch("not-a-model.bvh");
+    let out = motif(&["resize", path.to_str().unwrap(), "--ratio", "2", "--model", path.to_str().unwrap(), "-o", output.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with(&format!("{}: ", path.display())), "{stderr}");
+}

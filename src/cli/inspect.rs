@@ -18,7 +18,7 @@ pub struct ConvertArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Output frame rate (default: the input's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub fps: Option<f64>,
 }
 
@@ -74,8 +74,11 @@ pub fn convert(args: ConvertArgs) -> Result<(), Failure> {
     let bvh = read_bvh(&args.input)?;
     let output = match args.fps {
         None => bvh,
-        Some(fps) if fps.is_finite() && fps > 0.0 => Motion::from_bvh(&bvh).resample_fps(fps).to_bvh(),
-        Some(fps) => return Err(Failure(format!("--fps {fps}: expected a positive frame rate"))),
+        Some(fps) => {
+            let motion = Motion::from_bvh(&bvh);
+            motion.check_fps(fps).map_err(|why| Failure::flag("fps", why))?;
+            motion.resample_fps(fps).to_bvh()
+        }
     };
     std::fs::write(&args.output, motif_bvh::write(&output)).map_err(|e| Failure::io(&args.output, e))
 }

@@ -9,6 +9,7 @@ mod inspect;
 pub mod resize;
 
 use clap::{Parser, Subcommand};
+use motif_motion::length::{self, Unit};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -46,10 +47,22 @@ impl Failure {
     pub fn io(path: &std::path::Path, error: std::io::Error) -> Self {
         Failure(format!("{}: {}", path.display(), error))
     }
+
+    /// `motif: --flag: why` for a number the command line gave.
+    pub fn flag(flag: &str, why: impl std::fmt::Display) -> Self {
+        Failure(format!("motif: --{flag}: {why}"))
+    }
 }
 
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) if !error.use_stderr() => error.exit(),
+        Err(error) => {
+            eprintln!("motif: {}", usage_error(&error));
+            return ExitCode::from(2);
+        }
+    };
     let result = match cli.command {
         Command::Inspect(args) => inspect::run(args),
         Command::Convert(args) => inspect::convert(args),
@@ -67,10 +80,25 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Reads and parses a BVH file, printing its warnings to stderr.
+/// clap's message on one line: its first paragraph (which names the flag and the value), without
+/// the usage block that follows.
+fn usage_error(error: &clap::Error) -> String {
+    let text = error.render().to_string();
+    let first = text.split("\n\n").next().unwrap_or_default();
+    let line = first.split_whitespace().collect::<Vec<_>>().join(" ");
+    line.strip_prefix("error: ").unwrap_or(&line).to_string()
+}
+
+/// Reads and parses a BVH file, printing its warnings to stderr. A file that does not start as
+/// text is refused before the rest is read (`/dev/zero` has no end).
 pub fn read_bvh(path: &std::path::Path) -> Result<motif_bvh::Bvh, Failure> {
-    let text = std::fs::read_to_string(path).map_err(|e| Failure::io(path, e))?;
-    let bvh = motif_bvh::read(&text).map_err(|e| Failure::parse(path, &e))?;
+    use std::io::Read;
+    let mut file = std::fs::File::open(path).map_err(|e| Failure::io(path, e))?;
+    let mut bytes = Vec::new();
+    file.by_ref().take(motif_bvh::SNIFF_BYTES as u64).read_to_end(&mut bytes).map_err(|e| Failure::io(path, e))?;
+    motif_bvh::sniff(&bytes).map_err(|e| Failure::parse(path, &e))?;
+    file.read_to_end(&mut bytes).map_err(|e| Failure::io(path, e))?;
+    let bvh = motif_bvh::read_bytes(&bytes).map_err(|e| Failure::parse(path, &e))?;
     for warning in &bvh.warnings {
         eprintln!("{}:{}: warning: {}", path.display(), warning.line, warning.message);
     }
@@ -82,24 +110,26 @@ pub fn read_bvh(path: &std::path::Path) -> Result<motif_bvh::Bvh, Failure> {
 #[group(required = true, multiple = false)]
 pub struct Length {
     /// Target length in frames (at the input's frame rate).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub frames: Option<usize>,
-    /// Target length in seconds.
-    #[arg(long)]
+    /// Target length in seconds (from the first frame to the last).
+    #[arg(long, allow_negative_numbers = true)]
     pub seconds: Option<f64>,
-    /// Target length as a multiple of the input's.
-    #[arg(long)]
+    /// Target length as a multiple of the input's (0.25 to 8).
+    #[arg(long, allow_negative_numbers = true)]
     pub ratio: Option<f64>,
 }
 
 impl Length {
-    /// The length in frames of `motion`'s rate.
+    /// The length in frames of `motion`'s rate, within what the engines make (`motif_motion::length`).
     pub fn frames_for(&self, motion: &motif_motion::Motion) -> Result<usize, Failure> {
-        match (self.frames, self.seconds, self.ratio) {
-            (Some(n), _, _) => Ok(n),
-            (_, Some(s), _) if s.is_finite() && s > 0.0 => Ok((s * motion.fps()).round() as usize + 1),
-            (_, _, Some(r)) if r.is_finite() && r > 0.0 => Ok((r * motion.frames() as f64).round() as usize),
-            _ => Err(Failure("--seconds and --ratio take a positive number".into())),
-        }
+        let length = match (self.frames, self.seconds, self.ratio) {
+            (Some(n), _, _) => length::Length { unit: Unit::Frames, value: n as f64 },
+            (_, Some(s), _) => length::Length { unit: Unit::Seconds, value: s },
+            (_, _, Some(r)) => length::Length { unit: Unit::Ratio, value: r },
+            // clap's group requires one of the three.
+            _ => unreachable!("no length given"),
+        };
+        length.frames(motion.frames(), motion.frame_time).map_err(|why| Failure::flag(length.unit.name(), why))
     }
 }

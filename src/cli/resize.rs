@@ -39,7 +39,7 @@ pub struct Args {
 #[derive(clap::Args, Clone, Debug)]
 pub struct GanArgs {
     /// Seed for the generated variation (same seed and device give the same output).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub seed: u64,
     /// fast, balanced or quality.
     #[arg(long, default_value = "balanced", value_parser = parse_preset)]
@@ -47,7 +47,7 @@ pub struct GanArgs {
     #[arg(long, value_enum, default_value = "flex")]
     pub device: DeviceArg,
     /// Keep the original's structure above this pyramid level (0 = free generation).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub keep_structure: usize,
     /// Save the trained model here.
     #[arg(long, conflicts_with = "model")]
@@ -86,23 +86,13 @@ fn parse_preset(name: &str) -> Result<Preset, String> {
 
 pub fn run(args: Args) -> Result<(), Failure> {
     let motion = read_motion(&args.input)?;
-    let frames = output_frames(&args, &motion)?;
+    let frames = args.length.frames_for(&motion)?;
     let out = match args.method {
         ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan)?,
         ResizeMethod::Other(method) => motif_methods::run(method, &motion, frames, args.gan.seed),
     };
     let text = motif_bvh::write(&out.to_bvh());
     std::fs::write(&args.output, text).map_err(|e| Failure::io(&args.output, e))
-}
-
-/// The requested length in frames at the input's rate.
-fn output_frames(args: &Args, motion: &Motion) -> Result<usize, Failure> {
-    let input = motion.frames();
-    let frames = args.length.frames_for(motion)?;
-    if frames * 4 < input || frames > input * 8 {
-        return Err(Failure(format!("{frames} frames is outside 0.25×–8× of the input's {input} frames")));
-    }
-    Ok(frames)
 }
 
 /// Trains (or loads) a model for `motion` and generates `frames` frames with it.
@@ -124,6 +114,7 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
             if model.features.template.skeleton != motion.skeleton {
                 return Err(Failure(format!("{}: the model was trained on another skeleton", path.display())));
             }
+            check_structure(args.keep_structure, model.gan.generators.len())?;
             model
         }
         None => train(motion, args, &device)?,
@@ -140,6 +131,7 @@ fn train(motion: &Motion, args: &GanArgs, device: &burn::prelude::Device) -> Res
     let preset = args.preset;
     let config = Config { seed: args.seed, ..Config::preset(preset) };
     let mut trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| Failure(e.to_string()))?;
+    check_structure(args.keep_structure, trainer.lengths().len())?;
     if args.verbose {
         let f = &prepared.features;
         eprintln!(
@@ -168,6 +160,15 @@ fn train(motion: &Motion, args: &GanArgs, device: &burn::prelude::Device) -> Res
     }
     let gan = trainer.finish().map_err(|e| Failure(e.to_string()))?;
     Ok(prepared.into_model(gan))
+}
+
+/// `--keep-structure` names a level of the pyramid (checked before training, not after).
+fn check_structure(level: usize, levels: usize) -> Result<(), Failure> {
+    if level >= levels {
+        let top = levels.saturating_sub(1);
+        return Err(Failure::flag("keep-structure", format!("{level} is past the pyramid's finest level, {top} (0 = free generation)")));
+    }
+    Ok(())
 }
 
 fn draw(p: &Progress) {
