@@ -50,21 +50,21 @@ pub struct Clip {
     pub text: String,
     pub bvh: Bvh,
     pub motion: Motion,
+    /// The frames the engines train on: without a leading T-pose reference frame.
+    pub performance_frames: usize,
 }
 
 impl Clip {
     /// Parses `text`; the error names the source and the reader's line (and column).
     pub fn parse(source: Source, text: String) -> Result<Clip, String> {
         let bvh = read(&text).map_err(|e| format!("{}: {e}", source.describe()))?;
-        Ok(Clip { source, motion: Motion::from_bvh(&bvh), bvh, text })
+        let motion = Motion::from_bvh(&bvh);
+        let performance_frames = motion.performance_frames();
+        Ok(Clip { source, motion, performance_frames, bvh, text })
     }
 
     pub fn fps(&self) -> f64 {
         if self.bvh.frame_time > 0.0 { 1.0 / self.bvh.frame_time } else { 0.0 }
-    }
-
-    pub fn duration(&self) -> f64 {
-        self.bvh.frames() as f64 * self.bvh.frame_time
     }
 
     /// The `motif inspect` facts, as label/value rows.
@@ -79,7 +79,7 @@ impl Clip {
             ),
             ("frames", b.frames().to_string()),
             ("frame rate", format!("{:.2} fps", self.fps())),
-            ("duration", format!("{:.2} s", self.duration())),
+            ("duration", format!("{:.2} s", motif_motion::length::duration(b.frames(), b.frame_time))),
             ("root", b.joints.first().map(|j| j.name.clone()).unwrap_or_default()),
         ]
     }

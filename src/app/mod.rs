@@ -22,7 +22,7 @@ mod viewer;
 mod worker;
 
 use clip::{Clip, Source};
-use length::{Target, Unit};
+use motif_motion::length::{Length, Unit};
 use protocol::{Reply, Request};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -96,7 +96,7 @@ pub struct App {
     engine: Option<client::Engine>,
     /// What the worker says about its device, once it has looked.
     device: Option<String>,
-    target: Target,
+    target: Length,
     preset: String,
     seed: u64,
     structure: usize,
@@ -141,7 +141,7 @@ impl Component for App {
             viewer: None,
             engine,
             device: None,
-            target: Target { unit: Unit::Ratio, value: 2.0 },
+            target: Length { unit: Unit::Ratio, value: 2.0 },
             preset: shared
                 .preset
                 .clone()
@@ -161,7 +161,7 @@ impl Component for App {
             _keys: keys,
         };
         if let Some(frames) = shared.frames {
-            app.target = Target { unit: Unit::Frames, value: frames as f64 };
+            app.target = Length { unit: Unit::Frames, value: frames as f64 };
         }
         match shared.clip.clone().filter(|c| c != "demo") {
             Some(url) => {
@@ -235,7 +235,7 @@ impl Component for App {
             }
             Msg::Unit(unit) => {
                 if let Some(clip) = &self.clip {
-                    self.target = self.target.convert(unit, clip.bvh.frames(), clip.fps());
+                    self.target = length::convert(self.target, unit, clip.performance_frames, clip.bvh.frame_time);
                 }
             }
             Msg::Length(value) if value.is_finite() => self.target.value = value,
@@ -430,7 +430,7 @@ impl App {
     }
 
     fn target_frames(&self) -> Option<usize> {
-        self.clip.as_ref().map(|clip| self.target.frames(clip.bvh.frames(), clip.fps()))
+        self.clip.as_ref().and_then(|clip| self.target.nearest(clip.performance_frames, clip.bvh.frame_time))
     }
 
     fn start_training(&mut self) {

@@ -1,7 +1,8 @@
 //! The side panels: clip summary, resizing and training, the result, and the help texts.
 //! yew escapes every string it renders, so file names and messages from files are safe as text.
 
-use super::length::{MAX_RATIO, MIN_RATIO, Target, Unit};
+use super::length;
+use motif_motion::length::{Length, MAX_RATIO, MIN_RATIO, Unit, duration};
 use super::{App, Msg, Training, engine};
 use motif_gan::Preset;
 use web_sys::HtmlInputElement;
@@ -36,11 +37,11 @@ pub fn clip(app: &App) -> Html {
 pub fn resize(app: &App, ctx: &Context<App>) -> Html {
     let Some(clip) = &app.clip else { return html! {} };
     let link = ctx.link();
-    let (frames, fps) = (clip.bvh.frames(), clip.fps());
-    let target = app.target.frames(frames, fps);
+    let (frames, frame_time) = (clip.performance_frames, clip.bvh.frame_time);
+    let target = app.target.nearest(frames, frame_time).unwrap_or(0);
     let ratio = target as f64 / frames.max(1) as f64;
     let onunit = link
-        .callback(|e: Event| Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value())));
+        .callback(|e: Event| Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()).unwrap_or(Unit::Frames)));
     // An unfinished number ("1.") reads as NaN and is ignored until it parses.
     let onvalue =
         link.callback(|e: InputEvent| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
@@ -48,15 +49,15 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
         let unit = app.target.unit;
         link.callback(move |e: InputEvent| {
             let ratio = e.target_unchecked_into::<HtmlInputElement>().value_as_number();
-            let wanted = Target { unit: Unit::Ratio, value: ratio }.convert(unit, frames, fps);
+            let wanted = length::convert(Length { unit: Unit::Ratio, value: ratio }, unit, frames, frame_time);
             Msg::Length(wanted.value)
         })
     };
     let onpreset =
         link.callback(|e: Event| Msg::Preset(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()));
     let running = matches!(app.training, Training::Running { .. });
-    let unit_option = |value: &'static str, label: &'static str, unit: Unit| {
-        html! { <option {value} selected={app.target.unit == unit}>{label}</option> }
+    let unit_option = |label: &'static str, unit: Unit| {
+        html! { <option value={unit.name()} selected={app.target.unit == unit}>{label}</option> }
     };
     html! {
         <section id="resize" aria-label="Resize">
@@ -65,9 +66,9 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
                 <label for="length-value">{"Length"}</label>
                 <input type="number" id="length-value" min="0" step="any" value={app.target.value.to_string()} oninput={onvalue}/>
                 <select id="length-unit" aria-label="Length unit" onchange={onunit}>
-                    { unit_option("frames", "frames", Unit::Frames) }
-                    { unit_option("seconds", "seconds", Unit::Seconds) }
-                    { unit_option("ratio", "× input", Unit::Ratio) }
+                    { unit_option("frames", Unit::Frames) }
+                    { unit_option("seconds", Unit::Seconds) }
+                    { unit_option("× input", Unit::Ratio) }
                 </select>
             </div>
             <div class="row">
@@ -75,7 +76,7 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
                     max={MAX_RATIO.to_string()} step="0.05" value={ratio.to_string()} oninput={onslider}/>
             </div>
             <p class="muted" id="length-result">
-                { format!("→ {target} frames, {:.2} s ({ratio:.2}× the input's {:.2} s)", target as f64 / fps, clip.duration()) }
+                { format!("→ {target} frames, {:.2} s ({ratio:.2}× the input's {:.2} s)", duration(target, frame_time), duration(frames, frame_time)) }
             </p>
             <div class="row">
                 <label for="preset">{"Preset"}</label>
@@ -120,7 +121,7 @@ fn training(app: &App) -> Html {
                     s.levels,
                     s.iteration,
                     s.iterations,
-                    s.eta_s.map(|eta| format!(", about {} left", duration(eta))).unwrap_or_default()
+                    s.eta_s.map(|eta| format!(", about {} left", minutes_and_seconds(eta))).unwrap_or_default()
                 ),
                 None => "starting (building the pyramid, compiling GPU kernels) …".into(),
             };
@@ -175,7 +176,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
             </div>
             if let Some(result) = &app.result {
                 <p class="muted" id="result-info">
-                    { format!("{} frames, {:.2} s, seed {}, made in {:.0} ms.", result.motion.frames(), result.motion.frames() as f64 * result.motion.frame_time, result.seed, result.millis) }
+                    { format!("{} frames, {:.2} s, seed {}, made in {:.0} ms.", result.motion.frames(), result.motion.duration(), result.seed, result.millis) }
                 </p>
             }
             <div class="row">
@@ -203,7 +204,7 @@ fn structure_text(level: usize) -> String {
 }
 
 /// Seconds as "12 s" or "3 min 5 s".
-fn duration(seconds: f64) -> String {
+fn minutes_and_seconds(seconds: f64) -> String {
     let s = seconds.round() as u64;
     if s < 60 { format!("{s} s") } else { format!("{} min {} s", s / 60, s % 60) }
 }

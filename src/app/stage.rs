@@ -85,10 +85,10 @@ pub fn canvas(app: &App, ctx: &Context<App>) -> Html {
 
 pub fn transport(app: &App, ctx: &Context<App>) -> Html {
     let link = ctx.link();
-    let (speed, looping, duration) = match &app.viewer {
+    let (speed, looping, play_time) = match &app.viewer {
         Some(v) => {
             let v = v.borrow();
-            (v.player.speed, v.player.looping, v.duration())
+            (v.player.speed, v.player.looping, v.play_time())
         }
         None => (1.0, true, 0.0),
     };
@@ -111,7 +111,7 @@ pub fn transport(app: &App, ctx: &Context<App>) -> Html {
             <button id="play" onclick={act(|| Action::TogglePlay)} title="Play / pause (space)"></button>
             <button onclick={act(|| Action::Step(-1))} title="Previous frame (←)" aria-label="Previous frame">{"◀"}</button>
             <button onclick={act(|| Action::Step(1))} title="Next frame (→)" aria-label="Next frame">{"▶"}</button>
-            <input type="range" class="scrub" id="scrub" min="0" max={duration.to_string()} step="any"
+            <input type="range" class="scrub" id="scrub" min="0" max={play_time.to_string()} step="any"
                 aria-label="Time in seconds" oninput={onscrub}/>
             <span class="readout" id="readout" aria-live="off"></span>
             <label>{"Speed "}
@@ -138,7 +138,7 @@ pub fn show_time(player: &Player, track: &Track) {
             frame + 1,
             track.frames(),
             player.time,
-            track.duration()
+            track.play_time()
         )));
     }
     if let Some(scrub) = document.get_element_by_id("scrub") {

@@ -7,7 +7,8 @@ use super::dom;
 use motif_motion::Motion;
 use motif_motion::contacts;
 use motif_motion::features::FeatureOptions;
-use glam::{Mat4, Vec3, Vec4, camera};
+use crate::view::{Camera, View, upright};
+use glam::Vec3;
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::JsCast;
@@ -29,9 +30,10 @@ pub struct Track {
 
 impl Track {
     /// World positions of every joint, plus end sites as extra leaf points so hands, feet and the
-    /// head have their last bone.
+    /// head have their last bone; turned so that the clip's up axis is the viewer's Y.
     pub fn from_motion(label: &str, motion: &Motion) -> Track {
         let joints = &motion.skeleton.joints;
+        let turn = upright(motion.up_axis());
         let (rotations, positions) = motion.world_transforms();
         let ends: Vec<usize> = (0..joints.len()).filter(|&j| joints[j].end_site.is_some()).collect();
         let mut parents: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
@@ -39,9 +41,9 @@ impl Track {
         let mut points = Vec::with_capacity(motion.frames() * parents.len());
         for frame in 0..motion.frames() {
             let at = frame * joints.len();
-            points.extend_from_slice(&positions[at..at + joints.len()]);
+            points.extend(positions[at..at + joints.len()].iter().map(|p| turn * *p));
             points.extend(
-                ends.iter().map(|&j| positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default()),
+                ends.iter().map(|&j| turn * (positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default())),
             );
         }
         let feet = contacts::find_feet(&motion.skeleton);
@@ -57,7 +59,9 @@ impl Track {
         if self.parents.is_empty() { 0 } else { self.positions.len() / self.parents.len() }
     }
 
-    pub fn duration(&self) -> f64 {
+    /// How long the track plays: each frame shows for one frame time, so this is one frame time
+    /// longer than the clip's duration (first frame to last).
+    pub fn play_time(&self) -> f64 {
         self.frames() as f64 * self.frame_time
     }
 
@@ -94,38 +98,6 @@ pub struct Player {
     pub playing: bool,
     pub speed: f64,
     pub looping: bool,
-}
-
-struct Camera {
-    target: Vec3,
-    yaw: f32,
-    pitch: f32,
-    distance: f32,
-}
-
-const FOV_Y: f32 = 0.8;
-
-impl Camera {
-    fn eye(&self) -> Vec3 {
-        let dir = Vec3::new(self.pitch.cos() * self.yaw.sin(), self.pitch.sin(), self.pitch.cos() * self.yaw.cos());
-        self.target + dir * self.distance
-    }
-
-    fn matrix(&self, aspect: f32) -> Mat4 {
-        let near = self.distance * 0.01;
-        let projection = camera::rh::proj::opengl::perspective(FOV_Y, aspect.max(0.1), near, self.distance * 100.0);
-        projection * camera::rh::view::look_at_mat4(self.eye(), self.target, Vec3::Y)
-    }
-
-    /// Fits a bounding box, looking from the front and a little above.
-    fn frame(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
-        let radius = ((hi - lo).length() * 0.5).max(1e-3);
-        self.target = (lo + hi) * 0.5;
-        self.yaw = 0.5;
-        self.pitch = 0.25;
-        let half_fov = (FOV_Y * 0.5).min(FOV_Y * 0.5 * aspect.max(0.1));
-        self.distance = radius / half_fov.sin() * 1.05;
-    }
 }
 
 /// Everything a drawn frame depends on besides the tracks (a new set of tracks always redraws).
@@ -231,7 +203,7 @@ impl Viewer {
                 self.reframe();
             }
         }
-        self.player.time = self.player.time.min(self.duration());
+        self.player.time = self.player.time.min(self.play_time());
     }
 
     pub fn tracks(&self) -> &[Track] {
@@ -246,9 +218,9 @@ impl Viewer {
         self.camera.frame(lo, hi, aspect);
     }
 
-    /// The longest track's length in seconds.
-    pub fn duration(&self) -> f64 {
-        self.tracks.iter().map(Track::duration).fold(0.0, f64::max)
+    /// The longest track's play time in seconds.
+    pub fn play_time(&self) -> f64 {
+        self.tracks.iter().map(Track::play_time).fold(0.0, f64::max)
     }
 
     /// Seconds per frame of the first track (the step for ←/→).
@@ -257,7 +229,7 @@ impl Viewer {
     }
 
     pub fn toggle_play(&mut self) {
-        if !self.player.playing && self.player.time >= self.duration() - 1e-9 {
+        if !self.player.playing && self.player.time >= self.play_time() - 1e-9 {
             self.player.time = 0.0;
         }
         self.player.playing = !self.player.playing;
@@ -273,7 +245,7 @@ impl Viewer {
     }
 
     pub fn seek(&mut self, time: f64) {
-        self.player.time = time.clamp(0.0, self.duration());
+        self.player.time = time.clamp(0.0, self.play_time());
     }
 
     pub fn pointer_down(&mut self, x: f64, y: f64, pan: bool) {
@@ -312,14 +284,14 @@ impl Viewer {
     fn tick(&mut self, timestamp: f64) {
         let elapsed = self.last_tick.map(|t| (timestamp - t) / 1000.0).unwrap_or(0.0).min(0.25);
         self.last_tick = Some(timestamp);
-        let duration = self.duration();
-        if self.player.playing && duration > 0.0 {
+        let play_time = self.play_time();
+        if self.player.playing && play_time > 0.0 {
             self.player.time += elapsed * self.player.speed;
-            if self.player.time >= duration {
+            if self.player.time >= play_time {
                 if self.player.looping {
-                    self.player.time %= duration;
+                    self.player.time %= play_time;
                 } else {
-                    self.player.time = duration;
+                    self.player.time = play_time;
                     self.player.playing = false;
                 }
             }
@@ -422,12 +394,14 @@ impl Viewer {
         for i in -cells..=cells {
             let offset = i as f32 * self.cell;
             let (x, z) = (cx * self.cell + offset, cz * self.cell + offset);
-            view.segment(
+            segment(
+                view,
                 c,
                 Vec3::new(x, self.ground, cz * self.cell - half),
                 Vec3::new(x, self.ground, cz * self.cell + half),
             );
-            view.segment(
+            segment(
+                view,
                 c,
                 Vec3::new(cx * self.cell - half, self.ground, z),
                 Vec3::new(cx * self.cell + half, self.ground, z),
@@ -464,7 +438,7 @@ impl Viewer {
         c.begin_path();
         for (joint, parent) in track.parents.iter().enumerate() {
             if let Some(parent) = parent {
-                view.segment(c, pose[*parent], pose[joint]);
+                segment(view, c, pose[*parent], pose[joint]);
             }
         }
         c.stroke();
@@ -495,30 +469,11 @@ impl Viewer {
     }
 }
 
-/// A viewport and its camera transform.
-struct View {
-    matrix: Mat4,
-    x0: f64,
-    y0: f64,
-    w: f64,
-    h: f64,
-}
-
-impl View {
-    fn project(&self, p: Vec3) -> Option<(f64, f64)> {
-        let clip = self.matrix * Vec4::new(p.x, p.y, p.z, 1.0);
-        if clip.w <= 1e-6 {
-            return None;
-        }
-        let (x, y) = (clip.x / clip.w, clip.y / clip.w);
-        Some((self.x0 + (x as f64 + 1.0) * 0.5 * self.w, self.y0 + (1.0 - y as f64) * 0.5 * self.h))
-    }
-
-    fn segment(&self, c: &Context2d, a: Vec3, b: Vec3) {
-        if let (Some(a), Some(b)) = (self.project(a), self.project(b)) {
-            c.move_to(a.0, a.1);
-            c.line_to(b.0, b.1);
-        }
+/// The segment from `a` to `b`, where both are in front of the camera.
+fn segment(view: &View, c: &Context2d, a: Vec3, b: Vec3) {
+    if let (Some(a), Some(b)) = (view.project(a), view.project(b)) {
+        c.move_to(a.0, a.1);
+        c.line_to(b.0, b.1);
     }
 }
 
