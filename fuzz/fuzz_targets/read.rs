@@ -1,12 +1,11 @@
-//! Any text: `read` returns Ok or Err without panicking, and whatever it reads writes back to
+//! Any bytes: `read_bytes` returns Ok or Err without panicking, and whatever it reads writes back to
 //! text that reads to the same hierarchy and values, with no warnings.
 #![no_main]
 
 use motif_bvh as bvh;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    let text = String::from_utf8_lossy(data);
-    let Ok(first) = bvh::read(&text) else { return };
+    let Ok(first) = bvh::read_bytes(data) else { return };
     let written = bvh::write(&first);
     let second = bvh::read(&written).unwrap_or_else(|e| panic!("written text does not read: {e}\n{written}"));
     assert!(second.warnings.is_empty(), "{:?}", second.warnings);

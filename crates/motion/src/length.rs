@@ -76,8 +76,12 @@ impl Length {
         }
         let frames = self.unclamped(input, frame_time);
         if !(*range.start() as f64..=*range.end() as f64).contains(&frames) {
+            let asked = match self.unit {
+                Unit::Seconds => format!("{} s ({frames} frames)", self.value),
+                _ => format!("{frames} frames"),
+            };
             return Err(format!(
-                "{frames} frames is outside {MIN_RATIO}×–{MAX_RATIO}× of the input's {input} ({}–{} frames)",
+                "{asked} is outside {MIN_RATIO}×–{MAX_RATIO}× of the input's {input} ({}–{} frames)",
                 range.start(),
                 range.end()
             ));
@@ -150,6 +154,11 @@ mod tests {
         assert_eq!(n, 31);
         assert!((duration(n, DT) - 1.0).abs() < 1e-12);
         assert_eq!(Length::of(n, Unit::Seconds, 30, DT).value, duration(n, DT));
+    }
+
+    #[test]
+    fn seconds_outside_the_range_are_named_in_seconds_and_frames() {
+        assert_eq!(frames(Unit::Seconds, 1.0, 200), Err("1 s (31 frames) is outside 0.25×–8× of the input's 200 (50–1600 frames)".into()));
     }
 
     #[test]
