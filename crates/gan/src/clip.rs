@@ -9,6 +9,7 @@ use super::model::Gan;
 use super::train::TrainData;
 use motif_motion::rotation::quat_to_6d;
 use motif_bvh::{Channel, Joint};
+use motif_motion::contacts::{floor_heights, standing};
 use motif_motion::features::{FeatureOptions, Features};
 use motif_motion::{Motion, Skeleton};
 use burn::prelude::*;
@@ -175,14 +176,13 @@ impl Default for GenerateOptions {
 impl Model {
     /// A new motion of exactly `frames` frames at the input's frame rate, on the input skeleton.
     pub async fn generate_async(&self, device: &Device, frames: usize, options: &GenerateOptions) -> Result<Motion, String> {
-        let input = self.gan.frames();
-        let work = self.working_frames(frames).max(2);
-        if work * 4 < input || work > input * 8 {
+        if !motif_motion::length::allowed(self.input_frames()).contains(&frames) {
             return Err(format!(
                 "{frames} frames is outside 0.25×–8× of the clip ({} frames at the input rate)",
                 self.input_frames()
             ));
         }
+        let work = self.working_frames(frames).max(2);
         let layout = &self.features.layout;
         let c = layout.channels;
         let mut data = self.gan.generate_features(device, work, options.seed, options.keep_structure).await?;
@@ -194,11 +194,17 @@ impl Model {
         let mut out = self.at_input_rate(self.features.decode(&data, work), frames);
         if options.foot_fix && !layout.feet.is_empty() {
             let feet = layout.feet.len();
+            // Held: where the network says a foot is down, and wherever a foot stands on the
+            // clip's floor, slow, whatever the network's label says.
+            let template = &self.features.template;
+            let floors = floor_heights(&template.world_positions(), template.skeleton.len(), &layout.feet, layout.up);
+            let standing = standing(&out, &layout.feet, &floors, layout.up, self.options.contact_speed);
             let contacts: Vec<bool> = (0..frames)
                 .flat_map(|i| {
                     let t = if frames < 2 { 0 } else { (i as f64 * (work - 1) as f64 / (frames - 1) as f64).round() as usize };
                     let row = &data[t * c..(t + 1) * c];
-                    (0..feet).map(move |n| row[layout.contacts + n] > 0.5)
+                    let standing = &standing[i * feet..(i + 1) * feet];
+                    (0..feet).map(move |n| row[layout.contacts + n] > 0.5 || standing[n])
                 })
                 .collect();
             fix_foot_skate(&mut out, &layout.feet, &contacts);
