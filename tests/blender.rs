@@ -7,7 +7,6 @@ use motif_motion::Motion;
 use std::path::PathBuf;
 use std::process::Command;
 
-
 /// Imports `argv[-2]` with Blender's own BVH importer at its default axis conversion and scale,
 /// and prints `MOTIF frame bone x y z` (world head positions) for the frames listed in `argv[-1]`.
 /// Debian's Blender 3.4 runs on Python 3.11, which rejects the importer's `open(path, 'rU')`.

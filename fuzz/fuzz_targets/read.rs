@@ -12,7 +12,10 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     assert!(second.warnings.is_empty(), "{:?}", second.warnings);
     assert_eq!((first.frame_time, first.frames(), first.joints.len()), (second.frame_time, second.frames(), second.joints.len()));
     for (a, b) in first.joints.iter().zip(&second.joints) {
-        assert_eq!((&a.name, a.parent, a.offset, &a.channels, a.end_site), (&b.name, b.parent, b.offset, &b.channels, b.end_site));
+        assert_eq!(
+            (&a.name, a.parent, a.offset, &a.channels, a.end_site),
+            (&b.name, b.parent, b.offset, &b.channels, b.end_site)
+        );
         // Compared per joint: a file may list CHANNELS after a child block, which moves the slots.
         for frame in 0..first.frames() {
             let n = a.channels.len();

@@ -73,10 +73,7 @@ impl Clip {
         let positions = b.joints.iter().filter(|j| j.channels.iter().any(|c| !c.is_rotation())).count();
         vec![
             ("joints", b.joints.len().to_string()),
-            (
-                "channels",
-                format!("{} per frame; positions on {positions} joint{}", b.channels_per_frame, plural(positions)),
-            ),
+            ("channels", format!("{} per frame; positions on {positions} joint{}", b.channels_per_frame, plural(positions))),
             ("frames", b.frames().to_string()),
             ("frame rate", format!("{:.2} fps", self.fps())),
             ("duration", format!("{:.2} s", self.duration())),

@@ -3,9 +3,9 @@
 
 use burn::prelude::Device;
 use burn::tensor::wgpu::wgpu;
-use wasm_bindgen::JsCast;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use wasm_bindgen::JsCast;
 
 #[derive(Clone)]
 pub struct Compute {

@@ -90,11 +90,7 @@ pub async fn fetch_text(url: &str) -> Result<String, String> {
     })?;
     let response: web_sys::Response = response.unchecked_into();
     if !response.ok() {
-        return Err(format!(
-            "could not fetch {url}: the server answered {} {}",
-            response.status(),
-            response.status_text()
-        ));
+        return Err(format!("could not fetch {url}: the server answered {} {}", response.status(), response.status_text()));
     }
     let text = response.text().map_err(|e| js_error(&e))?;
     let text = JsFuture::from(text).await.map_err(|e| format!("could not read {url}: {}", js_error(&e)))?;

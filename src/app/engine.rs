@@ -2,10 +2,10 @@
 //! behind it is the `gan` module's public API; the UI sees plain numbers and motions.
 
 use super::plot;
+use burn::prelude::Device;
 use motif_gan::{self as gan, Config, Preset, Trainer};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
-use burn::prelude::Device;
 
 /// What the preset menu says. `tiny` lets the browser tests (and a curious class) run the whole
 /// pipeline in seconds; it is not meant to look good.
@@ -96,13 +96,7 @@ impl Model {
         self.0.gan.generators.len()
     }
 
-    pub async fn generate(
-        &self,
-        device: &Device,
-        frames: usize,
-        seed: u64,
-        structure: usize,
-    ) -> Result<Motion, String> {
+    pub async fn generate(&self, device: &Device, frames: usize, seed: u64, structure: usize) -> Result<Motion, String> {
         let options = gan::clip::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
         self.0.generate_async(device, frames, &options).await
     }

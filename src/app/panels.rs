@@ -39,11 +39,10 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
     let (frames, fps) = (clip.bvh.frames(), clip.fps());
     let target = app.target.frames(frames, fps);
     let ratio = target as f64 / frames.max(1) as f64;
-    let onunit = link
-        .callback(|e: Event| Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value())));
+    let onunit =
+        link.callback(|e: Event| Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value())));
     // An unfinished number ("1.") reads as NaN and is ignored until it parses.
-    let onvalue =
-        link.callback(|e: InputEvent| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
+    let onvalue = link.callback(|e: InputEvent| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
     let onslider = {
         let unit = app.target.unit;
         link.callback(move |e: InputEvent| {
@@ -52,8 +51,7 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
             Msg::Length(wanted.value)
         })
     };
-    let onpreset =
-        link.callback(|e: Event| Msg::Preset(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()));
+    let onpreset = link.callback(|e: Event| Msg::Preset(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()));
     let running = matches!(app.training, Training::Running { .. });
     let unit_option = |value: &'static str, label: &'static str, unit: Unit| {
         html! { <option {value} selected={app.target.unit == unit}>{label}</option> }
@@ -152,8 +150,8 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
         let seed = e.target_unchecked_into::<HtmlInputElement>().value_as_number();
         (seed.is_finite() && seed >= 0.0).then(|| Msg::Seed(seed as u64))
     });
-    let onstructure = link
-        .callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
+    let onstructure =
+        link.callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
     let levels = *levels;
     let share_disabled = app.clip.as_ref().is_none_or(|c| c.source.share_value().is_none()) || app.result.is_none();
     html! {
@@ -195,11 +193,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
 }
 
 fn structure_text(level: usize) -> String {
-    if level == 0 {
-        "free: new order of moves".into()
-    } else {
-        format!("keep the original's order above level {level}")
-    }
+    if level == 0 { "free: new order of moves".into() } else { format!("keep the original's order above level {level}") }
 }
 
 /// Seconds as "12 s" or "3 min 5 s".

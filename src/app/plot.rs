@@ -15,8 +15,7 @@ pub struct Point {
 
 pub fn draw(canvas: &HtmlCanvasElement, points: &[Point], levels: usize) {
     let ratio = dom::window().device_pixel_ratio();
-    let (w, h) =
-        ((canvas.client_width().max(1) as f64 * ratio) as u32, (canvas.client_height().max(1) as f64 * ratio) as u32);
+    let (w, h) = ((canvas.client_width().max(1) as f64 * ratio) as u32, (canvas.client_height().max(1) as f64 * ratio) as u32);
     if canvas.width() != w || canvas.height() != h {
         canvas.set_width(w);
         canvas.set_height(h);
@@ -69,11 +68,7 @@ pub fn draw(canvas: &HtmlCanvasElement, points: &[Point], levels: usize) {
         c.begin_path();
         for (i, p) in points.iter().enumerate() {
             // Each level starts its own line.
-            if i == 0 || points[i - 1].level != p.level {
-                c.move_to(x(i), y(value(p)))
-            } else {
-                c.line_to(x(i), y(value(p)))
-            }
+            if i == 0 || points[i - 1].level != p.level { c.move_to(x(i), y(value(p))) } else { c.line_to(x(i), y(value(p))) }
         }
         c.stroke();
     }

@@ -5,19 +5,34 @@
 
 use super::engine::Status;
 use super::plot;
-use motif_metrics::Metrics;
 use js_sys::{Array, Object, Reflect, Uint8Array};
+use motif_metrics::Metrics;
 use wasm_bindgen::JsValue;
 
 /// Page → worker.
 pub enum Request {
-    Train { bvh: String, preset: String },
+    Train {
+        bvh: String,
+        preset: String,
+    },
     Cancel,
-    Generate { frames: usize, seed: u64, structure: usize },
+    Generate {
+        frames: usize,
+        seed: u64,
+        structure: usize,
+    },
     SaveModel,
-    LoadModel { bytes: Vec<u8>, name: String },
+    LoadModel {
+        bytes: Vec<u8>,
+        name: String,
+    },
     /// Every method on `bvh` at `frames`; the GAN's current result (BVH, generation ms) joins.
-    Compare { bvh: String, frames: usize, seed: u64, gan: Option<(String, f64)> },
+    Compare {
+        bvh: String,
+        frames: usize,
+        seed: u64,
+        gan: Option<(String, f64)>,
+    },
 }
 
 /// One method's row of the Compare table.
@@ -130,9 +145,7 @@ impl Request {
                 .num("seed", *seed as f64)
                 .num("structure", *structure as f64),
             Request::SaveModel => Writer::new("save-model"),
-            Request::LoadModel { bytes, name } => {
-                Writer::new("load-model").bytes("bytes", bytes).set("name", name.into())
-            }
+            Request::LoadModel { bytes, name } => Writer::new("load-model").bytes("bytes", bytes).set("name", name.into()),
             Request::Compare { bvh, frames, seed, gan } => {
                 let w = Writer::new("compare").set("bvh", bvh.into()).num("frames", *frames as f64).num("seed", *seed as f64);
                 match gan {
@@ -150,11 +163,9 @@ impl Request {
         Some(match r.str("kind").as_str() {
             "train" => Request::Train { bvh: r.str("bvh"), preset: r.str("preset") },
             "cancel" => Request::Cancel,
-            "generate" => Request::Generate {
-                frames: r.count("frames"),
-                seed: r.num("seed") as u64,
-                structure: r.count("structure"),
-            },
+            "generate" => {
+                Request::Generate { frames: r.count("frames"), seed: r.num("seed") as u64, structure: r.count("structure") }
+            }
             "save-model" => Request::SaveModel,
             "load-model" => Request::LoadModel { bytes: r.bytes("bytes"), name: r.str("name") },
             "compare" => Request::Compare {
@@ -189,9 +200,7 @@ impl Reply {
                     None => w,
                 }
             }
-            Reply::Trained { levels, note } => {
-                Writer::new("trained").num("levels", *levels as f64).set("note", note.into())
-            }
+            Reply::Trained { levels, note } => Writer::new("trained").num("levels", *levels as f64).set("note", note.into()),
             Reply::Generated { bvh, seed, structure, millis } => Writer::new("generated")
                 .set("bvh", bvh.into())
                 .num("seed", *seed as f64)

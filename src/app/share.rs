@@ -37,11 +37,8 @@ impl Link {
         if let Some(clip) = &self.clip {
             params.append("clip", clip);
         }
-        let numbers = [
-            ("frames", self.frames.map(|v| v as u64)),
-            ("seed", self.seed),
-            ("structure", self.structure.map(|v| v as u64)),
-        ];
+        let numbers =
+            [("frames", self.frames.map(|v| v as u64)), ("seed", self.seed), ("structure", self.structure.map(|v| v as u64))];
         for (name, value) in numbers {
             if let Some(value) = value {
                 params.append(name, &value.to_string());

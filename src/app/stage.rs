@@ -62,8 +62,7 @@ pub fn canvas(app: &App, ctx: &Context<App>) -> Html {
             }
         })
     };
-    let onmousedown =
-        with(|v, e| v.pointer_down(e.offset_x() as f64, e.offset_y() as f64, e.button() != 0 || e.shift_key()));
+    let onmousedown = with(|v, e| v.pointer_down(e.offset_x() as f64, e.offset_y() as f64, e.button() != 0 || e.shift_key()));
     let onmousemove = with(|v, e| v.pointer_move(e.offset_x() as f64, e.offset_y() as f64));
     let onmouseup = with(|v, _| v.pointer_up());
     let viewer = app.viewer.clone();
@@ -94,16 +93,12 @@ pub fn transport(app: &App, ctx: &Context<App>) -> Html {
     };
     let layout = app.layout();
     let act = |action: fn() -> Action| link.callback(move |_: MouseEvent| Msg::Player(action()));
-    let onscrub = link.callback(|e: InputEvent| {
-        Msg::Player(Action::Seek(e.target_unchecked_into::<HtmlInputElement>().value_as_number()))
-    });
+    let onscrub =
+        link.callback(|e: InputEvent| Msg::Player(Action::Seek(e.target_unchecked_into::<HtmlInputElement>().value_as_number())));
     let onspeed = link.callback(|e: Event| {
-        Msg::Player(Action::Speed(
-            e.target_unchecked_into::<web_sys::HtmlSelectElement>().value().parse().unwrap_or(1.0),
-        ))
+        Msg::Player(Action::Speed(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value().parse().unwrap_or(1.0)))
     });
-    let onloop =
-        link.callback(|e: Event| Msg::Player(Action::Looping(e.target_unchecked_into::<HtmlInputElement>().checked())));
+    let onloop = link.callback(|e: Event| Msg::Player(Action::Looping(e.target_unchecked_into::<HtmlInputElement>().checked())));
     let speeds = [0.25, 0.5, 1.0, 1.5, 2.0];
     html! {
         <div class="transport">

@@ -4,10 +4,10 @@
 //! Every track is sampled at the same time in seconds, so clips of different rates stay in sync.
 
 use super::dom;
+use glam::{Mat4, Vec3, Vec4, camera};
 use motif_motion::Motion;
 use motif_motion::contacts;
 use motif_motion::features::FeatureOptions;
-use glam::{Mat4, Vec3, Vec4, camera};
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::JsCast;
@@ -40,9 +40,7 @@ impl Track {
         for frame in 0..motion.frames() {
             let at = frame * joints.len();
             points.extend_from_slice(&positions[at..at + joints.len()]);
-            points.extend(
-                ends.iter().map(|&j| positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default()),
-            );
+            points.extend(ends.iter().map(|&j| positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default()));
         }
         let feet = contacts::find_feet(&motion.skeleton);
         let planted = contacts::contact_labels(motion, &feet, FeatureOptions::default().contact_speed);
@@ -73,9 +71,7 @@ impl Track {
     }
 
     fn bounds(&self) -> (Vec3, Vec3) {
-        self.positions
-            .iter()
-            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+        self.positions.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
     }
 }
 
@@ -422,16 +418,8 @@ impl Viewer {
         for i in -cells..=cells {
             let offset = i as f32 * self.cell;
             let (x, z) = (cx * self.cell + offset, cz * self.cell + offset);
-            view.segment(
-                c,
-                Vec3::new(x, self.ground, cz * self.cell - half),
-                Vec3::new(x, self.ground, cz * self.cell + half),
-            );
-            view.segment(
-                c,
-                Vec3::new(cx * self.cell - half, self.ground, z),
-                Vec3::new(cx * self.cell + half, self.ground, z),
-            );
+            view.segment(c, Vec3::new(x, self.ground, cz * self.cell - half), Vec3::new(x, self.ground, cz * self.cell + half));
+            view.segment(c, Vec3::new(cx * self.cell - half, self.ground, z), Vec3::new(cx * self.cell + half, self.ground, z));
         }
         c.stroke();
     }

@@ -82,7 +82,11 @@ fn hierarchy(c: &mut Cursor) -> Result<(Vec<Joint>, usize), ParseError> {
             let message = if repeated {
                 format!("{} given twice for joint '{}'", if is(word, "End") { "End Site" } else { word }, joint.name)
             } else {
-                format!("unexpected {} in joint '{}' (expected OFFSET, CHANNELS, JOINT, End Site or '}}')", quote(word), joint.name)
+                format!(
+                    "unexpected {} in joint '{}' (expected OFFSET, CHANNELS, JOINT, End Site or '}}')",
+                    quote(word),
+                    joint.name
+                )
             };
             return Err(c.error(&token, message));
         }
@@ -99,7 +103,9 @@ fn start_joint(c: &mut Cursor, joints: &mut Vec<Joint>, parent: Option<usize>, c
         None => (rest, false),
     };
     if name.is_empty() {
-        return Err(c.error_at_line(line, format!("expected a joint name after {}", if parent.is_some() { "JOINT" } else { "ROOT" })));
+        return Err(
+            c.error_at_line(line, format!("expected a joint name after {}", if parent.is_some() { "JOINT" } else { "ROOT" }))
+        );
     }
     if name.contains(['{', '}']) {
         return Err(c.error_at_line(line, format!("joint name {} contains a brace", quote(name))));
@@ -107,7 +113,14 @@ fn start_joint(c: &mut Cursor, joints: &mut Vec<Joint>, parent: Option<usize>, c
     if !brace {
         c.keyword("{")?;
     }
-    joints.push(Joint { name: name.to_string(), parent, offset: Vec3::ZERO, channels: Vec::new(), first_channel: channels, end_site: None });
+    joints.push(Joint {
+        name: name.to_string(),
+        parent,
+        offset: Vec3::ZERO,
+        channels: Vec::new(),
+        first_channel: channels,
+        end_site: None,
+    });
     Ok(Open { joint: joints.len() - 1, line, has_offset: false, has_channels: false })
 }
 
@@ -115,12 +128,17 @@ fn start_joint(c: &mut Cursor, joints: &mut Vec<Joint>, parent: Option<usize>, c
 fn motion_header(c: &mut Cursor) -> Result<(f64, u64, usize), ParseError> {
     let frames_line = c.line_after_space();
     let token = c.labelled("Frames:")?;
-    let declared = token.text.parse::<u64>().map_err(|_| c.error(&token, format!("Frames: expects a whole number, found {}", quote(token.text))))?;
+    let declared = token
+        .text
+        .parse::<u64>()
+        .map_err(|_| c.error(&token, format!("Frames: expects a whole number, found {}", quote(token.text))))?;
     c.keyword("Frame")?;
     let token = c.labelled("Time:")?;
     let frame_time = match token.text.parse::<f64>() {
         Ok(t) if t.is_finite() && t > 0.0 => t,
-        _ => return Err(c.error(&token, format!("Frame Time: expects a positive number of seconds, found {}", quote(token.text)))),
+        _ => {
+            return Err(c.error(&token, format!("Frame Time: expects a positive number of seconds, found {}", quote(token.text))));
+        }
     };
     let rest = c.rest_of_line();
     if !rest.is_empty() {
@@ -313,13 +331,19 @@ impl<'a> Cursor<'a> {
         let token = self.expect("a channel count after CHANNELS")?;
         let count = match token.text.parse::<usize>() {
             Ok(n) if n <= 6 => n,
-            _ => return Err(self.error(&token, format!("expected a channel count from 0 to 6 after CHANNELS, found {}", quote(token.text)))),
+            _ => {
+                return Err(self
+                    .error(&token, format!("expected a channel count from 0 to 6 after CHANNELS, found {}", quote(token.text))));
+            }
         };
         let mut channels = Vec::with_capacity(count);
         for _ in 0..count {
             let token = self.expect("a channel name")?;
             let Some(channel) = Channel::from_name(token.text) else {
-                let message = format!("unknown channel name {} (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)", quote(token.text));
+                let message = format!(
+                    "unknown channel name {} (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)",
+                    quote(token.text)
+                );
                 return Err(self.error(&token, message));
             };
             if channels.contains(&channel) {
@@ -428,7 +452,10 @@ mod tests {
         let bvh = read(SAMPLE).unwrap();
         assert_eq!(bvh.joints.len(), 2);
         let (hips, spine) = (&bvh.joints[0], &bvh.joints[1]);
-        assert_eq!((hips.name.as_str(), hips.parent, hips.offset, hips.first_channel), ("Hips", None, Vec3::new(0.0, 94.0, 0.0), 0));
+        assert_eq!(
+            (hips.name.as_str(), hips.parent, hips.offset, hips.first_channel),
+            ("Hips", None, Vec3::new(0.0, 94.0, 0.0), 0)
+        );
         assert_eq!(spine.name, "mixamorig:Spine.001-#1");
         assert_eq!((spine.parent, spine.first_channel), (Some(0), 6));
         assert_eq!(spine.offset, Vec3::new(1.2e-05, -5.35e-15, 3.0));
@@ -444,7 +471,11 @@ mod tests {
     fn line_endings_and_whitespace_do_not_matter() {
         let reference = read(SAMPLE).unwrap();
         let crlf = SAMPLE.replace('\n', "\r\n");
-        let mixed: String = SAMPLE.split_inclusive('\n').enumerate().map(|(i, l)| if i % 3 == 0 { l.replace('\n', "\r\n") } else { l.to_string() }).collect();
+        let mixed: String = SAMPLE
+            .split_inclusive('\n')
+            .enumerate()
+            .map(|(i, l)| if i % 3 == 0 { l.replace('\n', "\r\n") } else { l.to_string() })
+            .collect();
         let padded = SAMPLE.replace('\n', " \t\n").replace(' ', "  \t");
         let bom = format!("\u{feff}{SAMPLE}\n\n");
         for text in [crlf, mixed, padded, bom] {
@@ -475,27 +506,77 @@ mod tests {
         let cases: &[(String, usize, Option<usize>, &str)] = &[
             ("".into(), 1, None, "unexpected end of file: expected 'HIERARCHY'"),
             ("HIERARCHY\nJOINT a\n".into(), 2, Some(1), "unexpected 'JOINT' (expected ROOT)"),
-            (SAMPLE.replace("\tCHANNELS 6", "\tCHANELS 6"), 5, Some(2), "unexpected 'CHANELS' in joint 'Hips' (expected OFFSET, CHANNELS, JOINT, End Site or '}')"),
-            (SAMPLE.replace("Zrotation Yrotation Xrotation", "Zrotation Wrotation Xrotation"), 5, Some(53), "unknown channel name 'Wrotation' (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)"),
-            (SAMPLE.replace("CHANNELS 3", "CHANNELS 7"), 9, Some(13), "expected a channel count from 0 to 6 after CHANNELS, found '7'"),
-            (SAMPLE.replace("CHANNELS 3 Yrotation Xposition", "CHANNELS 3 Yrotation Yrotation"), 9, Some(25), "channel Yrotation is listed twice"),
+            (
+                SAMPLE.replace("\tCHANNELS 6", "\tCHANELS 6"),
+                5,
+                Some(2),
+                "unexpected 'CHANELS' in joint 'Hips' (expected OFFSET, CHANNELS, JOINT, End Site or '}')",
+            ),
+            (
+                SAMPLE.replace("Zrotation Yrotation Xrotation", "Zrotation Wrotation Xrotation"),
+                5,
+                Some(53),
+                "unknown channel name 'Wrotation' (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)",
+            ),
+            (
+                SAMPLE.replace("CHANNELS 3", "CHANNELS 7"),
+                9,
+                Some(13),
+                "expected a channel count from 0 to 6 after CHANNELS, found '7'",
+            ),
+            (
+                SAMPLE.replace("CHANNELS 3 Yrotation Xposition", "CHANNELS 3 Yrotation Yrotation"),
+                9,
+                Some(25),
+                "channel Yrotation is listed twice",
+            ),
             (SAMPLE.replace("OFFSET 0 94 0", "OFFSET 0 x94 0"), 4, Some(11), "expected a number for OFFSET, found 'x94'"),
             (SAMPLE.replace("OFFSET 0 94 0", "OFFSET 0 94 NaN"), 4, Some(14), "'NaN' in OFFSET is not a finite number"),
             (SAMPLE.replace("OFFSET 0 94 0", "OFFSET 0 94 1e39"), 4, Some(14), "'1e39' in OFFSET is not a finite number"),
-            (SAMPLE.replace("\tOFFSET 0 94 0\n", "\tOFFSET 0 94 0\n\tOFFSET 0 94 0\n"), 5, Some(2), "OFFSET given twice for joint 'Hips'"),
+            (
+                SAMPLE.replace("\tOFFSET 0 94 0\n", "\tOFFSET 0 94 0\n\tOFFSET 0 94 0\n"),
+                5,
+                Some(2),
+                "OFFSET given twice for joint 'Hips'",
+            ),
             (SAMPLE.replace("\tOFFSET 0 94 0\n", "\n"), 2, None, "joint 'Hips' has no OFFSET"),
-            (SAMPLE.replace("\t}\n}\nMOTION", "\t}\nMOTION"), 15, Some(1), "missing '}' for joint 'Hips' (opened on line 2) before MOTION"),
-            (SAMPLE.replace("  JOINT mixamorig:Spine.001-#1\n\t{", "  JOINT mixamorig:Spine.001-#1\n\tOFFSET"), 7, Some(2), "unexpected 'OFFSET' (expected '{')"),
-            ("HIERARCHY\nROOT a\n{\n\tOFFSET 0 0 0\n\tJOINT b\n\t{\n\t\tOFFSET 0 0 0\n\t}\n".into(), 8, None, "unexpected end of file: missing '}' for joint 'a' (opened on line 2)"),
+            (
+                SAMPLE.replace("\t}\n}\nMOTION", "\t}\nMOTION"),
+                15,
+                Some(1),
+                "missing '}' for joint 'Hips' (opened on line 2) before MOTION",
+            ),
+            (
+                SAMPLE.replace("  JOINT mixamorig:Spine.001-#1\n\t{", "  JOINT mixamorig:Spine.001-#1\n\tOFFSET"),
+                7,
+                Some(2),
+                "unexpected 'OFFSET' (expected '{')",
+            ),
+            (
+                "HIERARCHY\nROOT a\n{\n\tOFFSET 0 0 0\n\tJOINT b\n\t{\n\t\tOFFSET 0 0 0\n\t}\n".into(),
+                8,
+                None,
+                "unexpected end of file: missing '}' for joint 'a' (opened on line 2)",
+            ),
             (SAMPLE.replace("}\nMOTION", "}\n}\nMOTION"), 16, Some(1), "unexpected '}' (expected ROOT or MOTION)"),
             ("HIERARCHY\nROOT\n{\n".into(), 2, None, "expected a joint name after ROOT"),
             ("HIERARCHY\nROOT a{b {\n".into(), 2, None, "joint name 'a{b' contains a brace"),
             (SAMPLE.replace("Frames: 2", "Frames: two"), 17, Some(9), "Frames: expects a whole number, found 'two'"),
             (SAMPLE.replace("Frames: 2", "Frame: 2"), 17, Some(1), "unexpected 'Frame:' (expected 'Frames:')"),
-            (SAMPLE.replace("Frame Time: .0083333", "Frame Time: 0"), 18, Some(13), "Frame Time: expects a positive number of seconds, found '0'"),
+            (
+                SAMPLE.replace("Frame Time: .0083333", "Frame Time: 0"),
+                18,
+                Some(13),
+                "Frame Time: expects a positive number of seconds, found '0'",
+            ),
             (SAMPLE.replace(".0083333\n", ".0083333 30 fps\n"), 18, None, "unexpected '30 fps' after Frame Time"),
             (SAMPLE.replace("1 2 3 4 5 6 7 8 9", "1 2 3 4 5 6 7 8"), 19, None, "expected 9 values, found 8"),
-            (SAMPLE.replace("-1 -2 -3 -4 -5 -6 -7 -8 1e-3", "-1 -2 -3 -4 -5 -6 -7 -8 1e-3 0"), 20, None, "expected 9 values, found 10"),
+            (
+                SAMPLE.replace("-1 -2 -3 -4 -5 -6 -7 -8 1e-3", "-1 -2 -3 -4 -5 -6 -7 -8 1e-3 0"),
+                20,
+                None,
+                "expected 9 values, found 10",
+            ),
             (SAMPLE.replace("4 5 6", "4 five 6"), 19, Some(9), "value 5 of the frame, 'five', is not a number"),
             (SAMPLE.replace("-8 1e-3", "-8 inf"), 20, Some(25), "value 9 of the frame, 'inf', is not a finite number"),
             (SAMPLE.replace("-8 1e-3\n", "-8 1e-3\nend\n"), 21, Some(1), "value 1 of the frame, 'end', is not a number"),
@@ -534,7 +615,12 @@ mod tests {
     #[test]
     fn a_truncated_last_line_is_dropped_with_a_warning() {
         let cut = "\n-1 -2 -3 -4 -5 -6 -7 -8 1e-3\n";
-        for (ending, found) in [("\n-1 -2 -3 -4 -5", 5), ("\n-1 -2 -3 -4 -5 -6 -7 -8 1e", 8), ("\n-1 -2 -3 -4 -5 -6 -7 -8 1e-\n\n", 8), ("\n-1 -2 -3 \r\n  \n", 3)] {
+        for (ending, found) in [
+            ("\n-1 -2 -3 -4 -5", 5),
+            ("\n-1 -2 -3 -4 -5 -6 -7 -8 1e", 8),
+            ("\n-1 -2 -3 -4 -5 -6 -7 -8 1e-\n\n", 8),
+            ("\n-1 -2 -3 \r\n  \n", 3),
+        ] {
             let bvh = read(&SAMPLE.replace(cut, ending)).unwrap_or_else(|e| panic!("{ending:?}: {e}"));
             assert_eq!(bvh.frames(), 1, "{ending:?}");
             assert_eq!(bvh.values.len(), 9, "{ending:?}");

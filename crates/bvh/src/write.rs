@@ -96,13 +96,17 @@ fn number(out: &mut String, v: f32) {
 mod tests {
     use super::*;
     use crate::{Channel, Joint, read};
-    use motif_testdata::all as shared_files;
     use glam::Vec3;
+    use motif_testdata::all as shared_files;
 
     /// Same hierarchy and frame time; values within 1e-4 relative (in practice they are exact).
     fn assert_same(a: &Bvh, b: &Bvh, name: &str) {
         assert_eq!(a.joints, b.joints, "{name}");
-        assert_eq!((a.frame_time, a.channels_per_frame, a.values.len()), (b.frame_time, b.channels_per_frame, b.values.len()), "{name}");
+        assert_eq!(
+            (a.frame_time, a.channels_per_frame, a.values.len()),
+            (b.frame_time, b.channels_per_frame, b.values.len()),
+            "{name}"
+        );
         for (i, (x, y)) in a.values.iter().zip(&b.values).enumerate() {
             assert!((x - y).abs() <= 1e-4 * x.abs().max(y.abs()), "{name}: value {i}: {x} vs {y}");
         }
@@ -121,7 +125,14 @@ mod tests {
     }
 
     fn joint(name: &str, parent: Option<usize>, channels: &[Channel], first_channel: usize, end_site: Option<Vec3>) -> Joint {
-        Joint { name: name.into(), parent, offset: Vec3::new(1.5, -2.0, 1e-7), channels: channels.to_vec(), first_channel, end_site }
+        Joint {
+            name: name.into(),
+            parent,
+            offset: Vec3::new(1.5, -2.0, 1e-7),
+            channels: channels.to_vec(),
+            first_channel,
+            end_site,
+        }
     }
 
     #[test]

@@ -67,7 +67,6 @@ pub fn dance(frames: usize, fps: f64, slide: f32) -> Motion {
     Motion { skeleton, frame_time: 1.0 / fps, rotations, translations }
 }
 
-
 fn leg(side: &str, x: f32) -> String {
     format!(
         "  JOINT {side}UpLeg\n  {{\n    OFFSET {x} 0 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    JOINT {side}Leg\n    {{\n      OFFSET 0 -40 0\n      CHANNELS 3 Zrotation Xrotation Yrotation\n      JOINT {side}Foot\n      {{\n        OFFSET 0 -40 0\n        CHANNELS 3 Zrotation Xrotation Yrotation\n        JOINT {side}ToeBase\n        {{\n          OFFSET 0 -5 10\n          CHANNELS 3 Zrotation Xrotation Yrotation\n          End Site\n          {{\n            OFFSET 0 0 5\n          }}\n        }}\n      }}\n    }}\n  }}\n"
@@ -78,7 +77,9 @@ fn leg(side: &str, x: f32) -> String {
 /// a 24-frame cycle (so there are contacts) and swings during the other half.
 /// A procedural walk (two legs with toes, a spine) in BVH text: seconds to train.
 pub fn walk_bvh(frames: usize) -> String {
-    let mut text = String::from("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n");
+    let mut text = String::from(
+        "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
+    );
     text += &leg("Left", 10.0);
     text += &leg("Right", -10.0);
     text += "  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 30 0\n    }\n  }\n}\n";

@@ -11,10 +11,10 @@
 //! targets, elbow directions) is a per-move pose, cross-faded with a smoothstep over one beat at
 //! each boundary.
 
-use motif_bvh::{Bvh, Channel, Joint};
-use motif_motion::{Motion, Skeleton, forward_kinematics};
-use motif_motion::rng::Rng;
 use glam::{Mat3, Quat, Vec2, Vec3};
+use motif_bvh::{Bvh, Channel, Joint};
+use motif_motion::rng::Rng;
+use motif_motion::{Motion, Skeleton, forward_kinematics};
 use std::f32::consts::{PI, TAU};
 use std::ops::Range;
 
@@ -355,16 +355,9 @@ impl FootPlan {
         let yaw = step.from.yaw + (step.to.yaw - step.from.yaw) * e;
         let lift = if style.ballistic { 4.0 * s * (1.0 - s) } else { hump(s) };
         let heading = Vec3::new(yaw.sin(), 0.0, yaw.cos());
-        let ankle = step.from.ankle.lerp(step.to.ankle, e)
-            + Vec3::Y * (style.height * lift)
-            + heading * (style.reach * hump(s).powi(2));
-        FootTarget {
-            ankle,
-            yaw,
-            pitch: style.pitch * hump(s),
-            swing: Some(s),
-            weight: 1.0 - style.unweight * hump(s),
-        }
+        let ankle =
+            step.from.ankle.lerp(step.to.ankle, e) + Vec3::Y * (style.height * lift) + heading * (style.reach * hump(s).powi(2));
+        FootTarget { ankle, yaw, pitch: style.pitch * hump(s), swing: Some(s), weight: 1.0 - style.unweight * hump(s) }
     }
 }
 
@@ -558,13 +551,7 @@ impl Scheduled {
                 }
             }
             Move::JumpingJack => {
-                let style = Style {
-                    height: 1.4 * self.jump_height(),
-                    pitch: 0.3,
-                    reach: 0.0,
-                    ballistic: true,
-                    unweight: 0.0,
-                };
+                let style = Style { height: 1.4 * self.jump_height(), pitch: 0.3, reach: 0.0, ballistic: true, unweight: 0.0 };
                 for j in 0..6 {
                     let x = if j % 2 == 0 { 24.0 } else { STANCE_X };
                     let takeoff = JACK_TAKEOFF + j as f32;
@@ -1014,9 +1001,7 @@ mod tests {
         let (foot, toe) = (LEG[side][2], LEG[side][2] + 1);
         let positions = motion.world_positions();
         let ends = motion.world_end_sites();
-        (0..motion.frames())
-            .flat_map(|f| [positions[f * n + foot], positions[f * n + toe], ends[f * n + toe].unwrap()])
-            .collect()
+        (0..motion.frames()).flat_map(|f| [positions[f * n + foot], positions[f * n + toe], ends[f * n + toe].unwrap()]).collect()
     }
 
     #[test]
@@ -1068,9 +1053,7 @@ mod tests {
                 let forward = rotations[f * n + HIPS] * Vec3::Z;
                 let unturn = Quat::from_rotation_y(-forward.x.atan2(forward.z));
                 let hips = positions[f * n + HIPS];
-                let mut feature: Vec<f32> = (0..n)
-                    .flat_map(|j| (unturn * (positions[f * n + j] - hips)).to_array())
-                    .collect();
+                let mut feature: Vec<f32> = (0..n).flat_map(|j| (unturn * (positions[f * n + j] - hips)).to_array()).collect();
                 feature.push(hips.y);
                 feature
             })
@@ -1090,16 +1073,13 @@ mod tests {
         };
         // Leave out the cross-fades: one beat at each end of a move.
         let beat = (dance.segments[0].frames.len() as f32 / BEATS).round() as usize;
-        let cores: Vec<Range<usize>> =
-            dance.segments.iter().map(|s| s.frames.start + beat..s.frames.end - beat).collect();
+        let cores: Vec<Range<usize>> = dance.segments.iter().map(|s| s.frames.start + beat..s.frames.end - beat).collect();
         // Mean distance from each frame of `a` to its nearest frame of `b` (at least a beat
         // away in time, when `b` is `a`).
         let nearest = |a: &Range<usize>, b: &Range<usize>| -> f32 {
             let sum: f32 = a
                 .clone()
-                .map(|f| {
-                    b.clone().filter(|&g| g.abs_diff(f) >= beat).map(|g| distance(f, g)).fold(f32::INFINITY, f32::min)
-                })
+                .map(|f| b.clone().filter(|&g| g.abs_diff(f) >= beat).map(|g| distance(f, g)).fold(f32::INFINITY, f32::min))
                 .sum();
             sum / a.len() as f32
         };

@@ -61,9 +61,8 @@ impl ContactLoss {
             Rotation::Channel(c) => (self.channels(x, c, 3), self.channels(x, c + 3, 3)),
             Rotation::Fixed(six) => {
                 let frames = x.dims()[2];
-                let row = |r: &[f32]| {
-                    Tensor::<3>::from_data(TensorData::new(r.to_vec(), [1, 3, 1]), &x.device()).repeat_dim(2, frames)
-                };
+                let row =
+                    |r: &[f32]| Tensor::<3>::from_data(TensorData::new(r.to_vec(), [1, 3, 1]), &x.device()).repeat_dim(2, frames);
                 (row(&six[..3]), row(&six[3..]))
             }
         };
@@ -84,7 +83,11 @@ impl ContactLoss {
         let axes = (0..3)
             .map(|a| {
                 let v = self.channels(x, l.root + a, 1);
-                if a == l.up { v.clone().narrow(2, 1, frames - 1) - v.narrow(2, 0, frames - 1) } else { v.narrow(2, 0, frames - 1) }
+                if a == l.up {
+                    v.clone().narrow(2, 1, frames - 1) - v.narrow(2, 0, frames - 1)
+                } else {
+                    v.narrow(2, 0, frames - 1)
+                }
             })
             .collect();
         let step = Tensor::cat(axes, 1);
@@ -94,8 +97,7 @@ impl ContactLoss {
                 // Foot position in the root's frame: o1 + R1 (o2 + R2 (… + R(n-1) on)).
                 let mut p: Option<Tensor<3>> = None;
                 for &(rotation, offset) in foot.joints.iter().rev() {
-                    let o = Tensor::<3>::from_data(TensorData::new(offset.to_vec(), [1, 3, 1]), &device)
-                        .repeat_dim(2, frames);
+                    let o = Tensor::<3>::from_data(TensorData::new(offset.to_vec(), [1, 3, 1]), &device).repeat_dim(2, frames);
                     p = Some(match p {
                         None => o,
                         // The child's position is rotated by this joint, then offset.
@@ -133,10 +135,7 @@ fn component(v: &Tensor<3>, i: usize) -> Tensor<3> {
 fn cross(a: &Tensor<3>, b: &Tensor<3>) -> Tensor<3> {
     let (a0, a1, a2) = (component(a, 0), component(a, 1), component(a, 2));
     let (b0, b1, b2) = (component(b, 0), component(b, 1), component(b, 2));
-    Tensor::cat(
-        vec![a1.clone() * b2.clone() - a2.clone() * b1.clone(), a2 * b0.clone() - a0.clone() * b2, a0 * b1 - a1 * b0],
-        1,
-    )
+    Tensor::cat(vec![a1.clone() * b2.clone() - a2.clone() * b1.clone(), a2 * b0.clone() - a0.clone() * b2, a0 * b1 - a1 * b0], 1)
 }
 
 /// `R v` with `R` given as rows.

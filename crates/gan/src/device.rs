@@ -25,8 +25,8 @@ pub async fn wgpu_async() -> Result<(Device, String), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use motif_demo::fixtures::walk;
     use crate::{Config, Prepared, Preset, Trainer};
+    use motif_demo::fixtures::walk;
     use motif_motion::features::FeatureOptions;
 
     #[test]
@@ -41,7 +41,14 @@ mod tests {
         };
         assert!(adapter.contains("llvmpipe"), "expected Mesa's lavapipe, got adapter {adapter:?}");
         let prepared = Prepared::new(&walk(40), FeatureOptions::default()).unwrap();
-        let config = Config { hidden: vec![16, 16, 16], iterations: 4, check_every: 2, coarsest_ratio: 0.3, growth: 1.6, ..Config::preset(Preset::Fast) };
+        let config = Config {
+            hidden: vec![16, 16, 16],
+            iterations: 4,
+            check_every: 2,
+            coarsest_ratio: 0.3,
+            growth: 1.6,
+            ..Config::preset(Preset::Fast)
+        };
         let first_level = |device: &Device| {
             let mut t = Trainer::new(prepared.train_data(), config.clone(), device).unwrap();
             pollster::block_on(t.step(config.iterations)).unwrap();

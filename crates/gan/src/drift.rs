@@ -93,17 +93,31 @@ mod tests {
 
     /// `frames × 3` data whose channels 0 and 2 are x/z displacements.
     fn with_steps(steps: impl Fn(usize) -> (f32, f32), frames: usize) -> Vec<f32> {
-        (0..frames).flat_map(|t| {
-            let (x, z) = steps(t);
-            [x, 0.0, z]
-        }).collect()
+        (0..frames)
+            .flat_map(|t| {
+                let (x, z) = steps(t);
+                [x, 0.0, z]
+            })
+            .collect()
     }
 
     #[test]
     fn a_wandering_dance_is_pulled_back_into_range() {
         // The original circles in place within ±1; the generated one drifts off along x.
-        let original = with_steps(|t| { let a = t as f32 * 0.1; (-a.sin() * 0.1, a.cos() * 0.1) }, 100);
-        let mut generated = with_steps(|t| { let a = t as f32 * 0.1; (-a.sin() * 0.1 + 0.05, a.cos() * 0.1) }, 200);
+        let original = with_steps(
+            |t| {
+                let a = t as f32 * 0.1;
+                (-a.sin() * 0.1, a.cos() * 0.1)
+            },
+            100,
+        );
+        let mut generated = with_steps(
+            |t| {
+                let a = t as f32 * 0.1;
+                (-a.sin() * 0.1 + 0.05, a.cos() * 0.1)
+            },
+            200,
+        );
         let before = root_path(&generated, 3, [0, 2]);
         assert!(before.iter().any(|p| p[0] > 5.0));
         keep_root_in_range(&mut generated, 3, [0, 2], &original);
@@ -123,8 +137,20 @@ mod tests {
     #[test]
     fn a_dance_starting_elsewhere_in_its_range_is_left_alone() {
         // The original circles to one side of its start, the generated one to the other side.
-        let original = with_steps(|t| { let a = t as f32 * 0.1; (-a.sin() * 0.1, a.cos() * 0.1) }, 100);
-        let mut generated = with_steps(|t| { let a = t as f32 * 0.1; (a.sin() * 0.1, a.cos() * 0.1) }, 200);
+        let original = with_steps(
+            |t| {
+                let a = t as f32 * 0.1;
+                (-a.sin() * 0.1, a.cos() * 0.1)
+            },
+            100,
+        );
+        let mut generated = with_steps(
+            |t| {
+                let a = t as f32 * 0.1;
+                (a.sin() * 0.1, a.cos() * 0.1)
+            },
+            200,
+        );
         let kept = generated.clone();
         keep_root_in_range(&mut generated, 3, [0, 2], &original);
         assert_eq!(generated, kept);

@@ -2,8 +2,8 @@
 //! position with a two-bone leg IK (hip, knee, ankle), blending in and out with a smoothstep over
 //! a few frames. Runs on the host in milliseconds.
 
-use motif_motion::Motion;
 use glam::{Quat, Vec3};
+use motif_motion::Motion;
 
 /// Frames over which a plant blends in before and out after a contact run.
 pub const BLEND_FRAMES: usize = 5;
@@ -37,9 +37,8 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool]) {
                 desired,
             );
             // Keep the foot's world orientation: its local rotation absorbs the leg's change.
-            let knee_world = motion.skeleton.joints[hip].parent.map(|p| world_rot[at(p)]).unwrap_or(Quat::IDENTITY)
-                * hip_local
-                * knee_local;
+            let knee_world =
+                motion.skeleton.joints[hip].parent.map(|p| world_rot[at(p)]).unwrap_or(Quat::IDENTITY) * hip_local * knee_local;
             motion.rotations[at(hip)] = hip_local;
             motion.rotations[at(knee)] = knee_local;
             motion.rotations[at(ankle)] = (knee_world.inverse() * world_rot[at(ankle)]).normalize();
@@ -62,7 +61,8 @@ fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<(V
             t += 1;
         }
         let mean = (start..t).map(&position).sum::<Vec3>() / (t - start) as f32;
-        for (i, slot) in out.iter_mut().enumerate().take((t + BLEND_FRAMES).min(frames)).skip(start.saturating_sub(BLEND_FRAMES)) {
+        for (i, slot) in out.iter_mut().enumerate().take((t + BLEND_FRAMES).min(frames)).skip(start.saturating_sub(BLEND_FRAMES))
+        {
             let distance = if i < start { start - i } else { (i + 1).saturating_sub(t) };
             let w = smoothstep(1.0 - distance as f32 / (BLEND_FRAMES + 1) as f32);
             // Where two runs' blends overlap, the stronger plant wins.
@@ -100,8 +100,5 @@ fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], hip_parent: Quat, target: Vec3)
     let ankle = k + bend * (a - k);
     let swing = Quat::from_rotation_arc((ankle - h).normalize_or(Vec3::Y), (target - h).normalize_or(Vec3::Y));
     let hip_world = (swing * world[0]).normalize();
-    (
-        (hip_parent.inverse() * hip_world).normalize(),
-        (world[0].inverse() * knee_world).normalize(),
-    )
+    ((hip_parent.inverse() * hip_world).normalize(), (world[0].inverse() * knee_world).normalize())
 }

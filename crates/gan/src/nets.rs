@@ -32,10 +32,7 @@ impl Conv {
 
     pub fn from_values(weight: &[f32], bias: &[f32], inputs: usize, outputs: usize, device: &Device) -> Self {
         Conv {
-            weight: Param::from_tensor(Tensor::from_data(
-                TensorData::new(weight.to_vec(), [outputs, inputs, KERNEL]),
-                device,
-            )),
+            weight: Param::from_tensor(Tensor::from_data(TensorData::new(weight.to_vec(), [outputs, inputs, KERNEL]), device)),
             bias: Param::from_tensor(Tensor::from_data(TensorData::new(bias.to_vec(), [outputs]), device)),
         }
     }
@@ -92,10 +89,7 @@ impl Net {
 
     /// All weights and biases on the host, layer by layer (blocking read: native and flex only).
     pub fn values(&self) -> Vec<(Vec<f32>, Vec<f32>)> {
-        self.layers
-            .iter()
-            .map(|l| (read(l.weight.val()), read(l.bias.val())))
-            .collect()
+        self.layers.iter().map(|l| (read(l.weight.val()), read(l.bias.val()))).collect()
     }
 
     /// The same, read asynchronously (needed for WebGPU).
@@ -108,11 +102,8 @@ impl Net {
     }
 
     pub fn from_values(values: &[(Vec<f32>, Vec<f32>)], widths: &[usize], device: &Device) -> Self {
-        let layers = values
-            .iter()
-            .zip(widths.windows(2))
-            .map(|((w, b), io)| Conv::from_values(w, b, io[0], io[1], device))
-            .collect();
+        let layers =
+            values.iter().zip(widths.windows(2)).map(|((w, b), io)| Conv::from_values(w, b, io[0], io[1], device)).collect();
         Net { layers }
     }
 }

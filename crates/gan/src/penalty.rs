@@ -20,12 +20,8 @@ pub fn critic_input_gradient(critic: &Net, x: Tensor<3>) -> Tensor<3> {
     let last = critic.layers.len() - 1;
     let mut g: Tensor<3> = Tensor::ones([batch, critic.layers[last].outputs(), frames], &x.device());
     for i in (0..=last).rev() {
-        let transposed = conv_transpose1d(
-            g,
-            critic.layers[i].weight.val(),
-            None,
-            ConvTransposeOptions::new([1], [0], [0], [1], 1),
-        );
+        let transposed =
+            conv_transpose1d(g, critic.layers[i].weight.val(), None, ConvTransposeOptions::new([1], [0], [0], [1], 1));
         g = fold_edge_padding(transposed, frames);
         if i > 0 {
             let slope = pre[i - 1].clone().greater_elem(0.0).float().mul_scalar(1.0 - SLOPE).add_scalar(SLOPE);
@@ -108,12 +104,8 @@ mod tests {
         let critic = Net::new(&WIDTHS, &mut Rng::new(5), &device);
         let real = Rng::new(6).normals(WIDTHS[0] * FRAMES);
         let fake = Rng::new(7).normals(WIDTHS[0] * FRAMES);
-        let gp = gradient_penalty(
-            &critic,
-            upload(&real, WIDTHS[0], FRAMES, &device),
-            upload(&fake, WIDTHS[0], FRAMES, &device),
-            0.3,
-        );
+        let gp =
+            gradient_penalty(&critic, upload(&real, WIDTHS[0], FRAMES, &device), upload(&fake, WIDTHS[0], FRAMES, &device), 0.3);
         let grads = gp.backward();
         let values = critic.values();
         // ∂GP/∂w for weights of the first and the last layer against central differences.

@@ -5,12 +5,12 @@
 //! all overlapping patches, replace each by its nearest example patch under a distance normalised
 //! by how well that example patch is already used (completeness), and average the overlaps.
 
+use super::pca::Basis;
 use motif_metrics::cost::{squared_distances, window_sums};
 use motif_metrics::ganimator_stride;
 use motif_motion::Motion;
 use motif_motion::features::{FeatureOptions, Features};
 use motif_motion::rng::Rng;
-use super::pca::Basis;
 
 /// GenMM's defaults.
 #[derive(Clone, Debug, PartialEq)]
@@ -134,10 +134,7 @@ fn channel_spread(data: &[f32], channels: usize) -> Vec<f32> {
             square[c] += (v as f64) * (v as f64);
         }
     }
-    mean.iter()
-        .zip(&square)
-        .map(|(m, s)| ((s / frames - (m / frames).powi(2)).max(0.0)).sqrt() as f32)
-        .collect()
+    mean.iter().zip(&square).map(|(m, s)| ((s / frames - (m / frames).powi(2)).max(0.0)).sqrt() as f32).collect()
 }
 
 /// Linear interpolation in time with both ends kept (`align_corners`).
@@ -214,9 +211,7 @@ mod tests {
             .flat_map(|t| {
                 let (phrase, beat) = ((t / 60) % 4, (t % 60) as f32);
                 let period = [20.0, 30.0, 60.0, 15.0][phrase];
-                (0..channels).map(move |c| {
-                    (beat / period * std::f32::consts::TAU + c as f32).sin() * (1.0 + phrase as f32 * 0.3)
-                })
+                (0..channels).map(move |c| (beat / period * std::f32::consts::TAU + c as f32).sin() * (1.0 + phrase as f32 * 0.3))
             })
             .collect()
     }

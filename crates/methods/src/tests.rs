@@ -28,7 +28,12 @@ fn every_method_gives_exactly_the_requested_length() {
         assert_eq!(run(method, &empty, 4, 0).frames(), 4);
     }
     // A walk, 60 unrelated face poses on a 163-joint rig, four rotation orders, one frame.
-    for file in ["cmu_12_01_walk_pybvh.bvh", "makehuman_face-poseunits.bvh", "pybvh_bvh_example_mixed_orders.bvh", "makehuman_benchmark_pose.bvh"] {
+    for file in [
+        "cmu_12_01_walk_pybvh.bvh",
+        "makehuman_face-poseunits.bvh",
+        "pybvh_bvh_example_mixed_orders.bvh",
+        "makehuman_benchmark_pose.bvh",
+    ] {
         if let Some(clip) = real_clip(file) {
             assert_lengths(&clip, file);
         }

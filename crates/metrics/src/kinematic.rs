@@ -66,9 +66,7 @@ pub struct Ground<'a> {
 
 /// Lowest height each foot reaches: the ground the original stands on.
 pub fn ground_heights(positions: &[Vec3], joints: usize, feet: &[usize], up: usize) -> Vec<f32> {
-    feet.iter()
-        .map(|&f| positions.iter().skip(f).step_by(joints.max(1)).map(|p| p[up]).fold(f32::INFINITY, f32::min))
-        .collect()
+    feet.iter().map(|&f| positions.iter().skip(f).step_by(joints.max(1)).map(|p| p[up]).fold(f32::INFINITY, f32::min)).collect()
 }
 
 /// Mean horizontal speed of feet over the frame steps where they stay planted, units per second

@@ -190,10 +190,9 @@ mod tests {
         let expected = covered as f64 / (cols - w) as f64;
         assert!((coverage(&cost, rows, cols).unwrap() - expected).abs() < 1e-12);
         let w = LOCAL_WINDOW;
-        let local: f64 = (0..rows - w)
-            .map(|i| (0..=cols - w).map(|k| window(i, k, w)).fold(f64::INFINITY, f64::min))
-            .sum::<f64>()
-            / (rows - w) as f64;
+        let local: f64 =
+            (0..rows - w).map(|i| (0..=cols - w).map(|k| window(i, k, w)).fold(f64::INFINITY, f64::min)).sum::<f64>()
+                / (rows - w) as f64;
         assert!((local_diversity(&cost, rows, cols).unwrap() - local).abs() < 1e-5);
     }
 }

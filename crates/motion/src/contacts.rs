@@ -50,9 +50,9 @@ fn words(name: &str) -> Vec<String> {
     words.push(current);
     let mut split = Vec::new();
     for word in words.into_iter().filter(|w| !w.is_empty()) {
-        let glued = ["left", "right", "l", "r"].into_iter().find(|side| {
-            word.strip_prefix(side).is_some_and(|rest| rest.len() > 1 && part_word(rest).is_some())
-        });
+        let glued = ["left", "right", "l", "r"]
+            .into_iter()
+            .find(|side| word.strip_prefix(side).is_some_and(|rest| rest.len() > 1 && part_word(rest).is_some()));
         match glued {
             Some(side) => {
                 split.push(side.to_string());

@@ -13,8 +13,8 @@
 
 use super::rotation::{EulerOrder, axis_dquat, euler_candidates_near};
 use super::{Motion, Skeleton};
-use motif_bvh::{Bvh, Joint};
 use glam::{DQuat, Quat};
+use motif_bvh::{Bvh, Joint};
 
 /// Where one joint's rotation and translation channels sit in a frame.
 struct ChannelMap {
@@ -59,9 +59,10 @@ impl Motion {
         for frame in 0..frames {
             let values = bvh.frame(frame);
             for (joint, map) in bvh.joints.iter().zip(&maps) {
-                let rotation = map.rotation.iter().fold(DQuat::IDENTITY, |q, &(axis, index)| {
-                    q * axis_dquat(axis, f64::from(values[index]).to_radians())
-                });
+                let rotation = map
+                    .rotation
+                    .iter()
+                    .fold(DQuat::IDENTITY, |q, &(axis, index)| q * axis_dquat(axis, f64::from(values[index]).to_radians()));
                 rotations.push(rotation.normalize().as_quat());
                 let mut translation = joint.offset;
                 for &(axis, index) in &map.translation {
@@ -70,12 +71,7 @@ impl Motion {
                 translations.push(translation);
             }
         }
-        Motion {
-            skeleton: Skeleton { joints: bvh.joints.clone() },
-            frame_time: bvh.frame_time,
-            rotations,
-            translations,
-        }
+        Motion { skeleton: Skeleton { joints: bvh.joints.clone() }, frame_time: bvh.frame_time, rotations, translations }
     }
 
     /// BVH channel values for this motion, with the skeleton's hierarchy and channel lists.
@@ -110,13 +106,7 @@ impl Motion {
                 }
             }
         }
-        Bvh {
-            joints: joints.clone(),
-            frame_time: self.frame_time,
-            channels_per_frame,
-            values,
-            warnings: Vec::new(),
-        }
+        Bvh { joints: joints.clone(), frame_time: self.frame_time, channels_per_frame, values, warnings: Vec::new() }
     }
 }
 
@@ -131,10 +121,10 @@ fn euler_near_listed(map: &ChannelMap, q: Quat, previous: [f32; 3]) -> [f32; 3] 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use motif_bvh::Channel::*;
     use crate::rotation::angle_between;
     use crate::skeleton::tests::{joint, skeleton};
     use glam::Vec3;
+    use motif_bvh::Channel::*;
 
     /// A three-joint chain: a 6-channel root, a ZXY joint and a joint with only Y and X rotations.
     pub(crate) fn sample_bvh(frames: usize) -> Bvh {
@@ -206,7 +196,8 @@ mod tests {
     #[test]
     fn channels_that_repeat_or_are_missing() {
         let s = skeleton(vec![joint("r", None, [0.0; 3], &[Xrotation, Yposition, Xrotation])]);
-        let bvh = Bvh { joints: s.joints, frame_time: 0.1, channels_per_frame: 3, values: vec![10.0, 2.0, 20.0], warnings: vec![] };
+        let bvh =
+            Bvh { joints: s.joints, frame_time: 0.1, channels_per_frame: 3, values: vec![10.0, 2.0, 20.0], warnings: vec![] };
         let motion = Motion::from_bvh(&bvh);
         assert!(angle_between(motion.rotations[0], Quat::from_rotation_x(30f32.to_radians())) < 1e-6);
         assert_eq!(motion.translations[0], Vec3::new(0.0, 2.0, 0.0));

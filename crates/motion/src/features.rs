@@ -167,10 +167,7 @@ pub fn static_joints(motion: &Motion, epsilon: f32) -> Vec<bool> {
 }
 
 fn joint_indices(skeleton: &Skeleton, names: &[String]) -> Result<Vec<usize>, FeatureError> {
-    names
-        .iter()
-        .map(|name| skeleton.find(name).ok_or_else(|| FeatureError { joint: name.clone() }))
-        .collect()
+    names.iter().map(|name| skeleton.find(name).ok_or_else(|| FeatureError { joint: name.clone() })).collect()
 }
 
 impl Features {
@@ -198,7 +195,8 @@ impl Features {
         }
         let translations = next;
         for j in 1..n {
-            let moves = (1..frames).any(|f| (motion.translations[f * n + j] - motion.translations[j]).abs().max_element() > reach);
+            let moves =
+                (1..frames).any(|f| (motion.translations[f * n + j] - motion.translations[j]).abs().max_element() > reach);
             if moves && !excluded.contains(&j) {
                 joints[j].translation = Some(next);
                 next += 3;
@@ -271,12 +269,7 @@ impl Features {
                 ground[axis] += f64::from(root[axis]);
             }
         }
-        Motion {
-            skeleton: self.template.skeleton.clone(),
-            frame_time: self.template.frame_time,
-            rotations,
-            translations,
-        }
+        Motion { skeleton: self.template.skeleton.clone(), frame_time: self.template.frame_time, rotations, translations }
     }
 
     /// The root's position in the template's first frame: where decoding starts the root path.
@@ -307,9 +300,9 @@ impl Features {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use motif_bvh::Channel::*;
-    use crate::skeleton::tests::{joint, skeleton};
     use crate::rng::Rng;
+    use crate::skeleton::tests::{joint, skeleton};
+    use motif_bvh::Channel::*;
 
     /// A walking-ish biped: root moving forward and turning, legs swinging, a still finger, a
     /// sliding (position-channel) joint and a joint without channels.

@@ -72,7 +72,8 @@ impl Motion {
         for f in (0..frames).step_by(frames.div_ceil(64)) {
             let pose = &positions[f * n..(f + 1) * n];
             for (axis, total) in spread.iter_mut().enumerate() {
-                let (lo, hi) = pose.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
+                let (lo, hi) =
+                    pose.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
                 *total += hi - lo;
             }
         }
@@ -92,10 +93,10 @@ impl Motion {
 
 #[cfg(test)]
 mod tests {
-    use motif_bvh::Channel::*;
-    use crate::skeleton::tests::{joint, skeleton};
     use crate::Motion;
+    use crate::skeleton::tests::{joint, skeleton};
     use glam::{Quat, Vec3};
+    use motif_bvh::Channel::*;
 
     #[test]
     fn chain_positions() {

@@ -1,11 +1,11 @@
 //! Tests on the real BVH files in `../shared/bvh` (skipped, saying so, when the folder is absent).
 
+use super::Motion;
 use super::contacts::{feet_by_name, find_feet, find_feet_in};
 use super::features::{FeatureOptions, Features};
 use super::rotation::angle_between;
-use super::Motion;
-use motif_bvh::{self as bvh, Bvh};
 use glam::Vec3;
+use motif_bvh::{self as bvh, Bvh};
 
 /// Every shared file by name, parsed; empty where the folder is absent (see `motif_testdata`).
 fn shared_files() -> Vec<(String, Bvh)> {
@@ -180,12 +180,23 @@ fn walk_contacts_alternate() {
         // Single support switches sides: L, R, L, … .
         let mut support: Vec<usize> = sides.iter().filter(|s| s[0] != s[1]).map(|s| usize::from(s[1])).collect();
         support.dedup();
-        let line: String = sides.iter().map(|s| match s { [true, true] => 'B', [true, false] => 'L', [false, true] => 'R', _ => '-' }).collect();
+        let line: String = sides
+            .iter()
+            .map(|s| match s {
+                [true, true] => 'B',
+                [true, false] => 'L',
+                [false, true] => 'R',
+                _ => '-',
+            })
+            .collect();
         println!("{:.0} fps: {line}", motion.fps());
-        println!("left runs {left_runs}, right runs {right_runs}, both airborne {airborne}/{}, support switches {}", sides.len(), support.len() - 1);
+        println!(
+            "left runs {left_runs}, right runs {right_runs}, both airborne {airborne}/{}, support switches {}",
+            sides.len(),
+            support.len() - 1
+        );
         assert!(left_runs >= 3 && right_runs >= 3, "both feet plant repeatedly");
         assert!(support.len() >= 5, "single support alternates between the feet");
         assert!(airborne * 20 <= sides.len(), "a walk is almost never airborne");
     }
 }
-

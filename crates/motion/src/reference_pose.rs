@@ -34,8 +34,8 @@ impl Motion {
 
 #[cfg(test)]
 mod tests {
-    use motif_bvh as bvh;
     use crate::Motion;
+    use motif_bvh as bvh;
 
     #[test]
     fn cgspeed_reference_frame_is_found_and_motion_frames_are_not() {

@@ -24,11 +24,7 @@ impl Motion {
     /// clip every frame is that pose, at the original frame time.
     pub fn resample_frames(&self, frames: usize) -> Motion {
         let source = self.frames();
-        let frame_time = if source > 1 && frames > 1 {
-            self.duration() / (frames - 1) as f64
-        } else {
-            self.frame_time
-        };
+        let frame_time = if source > 1 && frames > 1 { self.duration() / (frames - 1) as f64 } else { self.frame_time };
         let scale = if frames > 1 { source.saturating_sub(1) as f64 / (frames - 1) as f64 } else { 0.0 };
         let times: Vec<f64> = (0..frames).map(|k| k as f64 * scale).collect();
         self.sample(&times, frame_time)
@@ -61,11 +57,11 @@ impl Motion {
 
 #[cfg(test)]
 mod tests {
-    use motif_bvh::Channel::*;
     use crate::Motion;
     use crate::rotation::angle_between;
     use crate::skeleton::tests::{joint, skeleton};
     use glam::{Quat, Vec3};
+    use motif_bvh::Channel::*;
 
     /// One joint spinning about Y at 1 rad/s and moving along X at 1 unit/s.
     fn spin(frames: usize, fps: f64) -> Motion {
