@@ -35,7 +35,46 @@ impl Motion {
 #[cfg(test)]
 mod tests {
     use crate::Motion;
+    use crate::skeleton::tests::{joint, skeleton};
+    use glam::{Quat, Vec3};
     use motif_bvh as bvh;
+    use motif_bvh::Channel::*;
+
+    /// A three-joint arm waving with bent joints; with `t_pose`, frame 0 has every joint straight.
+    fn wave(frames: usize, t_pose: bool) -> Motion {
+        let rot = [Zrotation, Xrotation, Yrotation];
+        let s = skeleton(vec![
+            joint("root", None, [0.0, 1.0, 0.0], &rot),
+            joint("arm", Some(0), [0.3, 0.0, 0.0], &rot),
+            joint("hand", Some(1), [0.3, 0.0, 0.0], &rot),
+        ]);
+        let mut rotations = Vec::new();
+        for f in 0..frames {
+            let swing = 0.1 * (f as f32 / 5.0).sin();
+            let bent = |rest: f32| Quat::from_rotation_z(rest + swing) * Quat::from_rotation_x(0.5 * rest);
+            rotations.extend(if t_pose && f == 0 { [Quat::IDENTITY; 3] } else { [bent(0.3), bent(0.6), bent(0.5)] });
+        }
+        let translations = (0..frames).flat_map(|_| s.joints.iter().map(|j| j.offset)).collect::<Vec<Vec3>>();
+        Motion { skeleton: s, frame_time: 1.0 / 30.0, rotations, translations }
+    }
+
+    #[test]
+    fn synthetic_t_pose_frame_is_dropped() {
+        let clip = wave(40, true);
+        assert_eq!(clip.performance_start(), 1);
+        let performance = clip.without_reference_pose();
+        assert_eq!(performance.frames(), 39);
+        assert_eq!(performance.frame_rotations(0), clip.frame_rotations(1));
+    }
+
+    #[test]
+    fn synthetic_motion_without_t_pose_is_kept() {
+        let clip = wave(40, false);
+        assert_eq!(clip.performance_start(), 0);
+        assert_eq!(clip.without_reference_pose(), clip);
+        // Too short to tell a reference frame from motion: kept whole.
+        assert_eq!(wave(3, true).performance_start(), 0);
+    }
 
     #[test]
     fn cgspeed_reference_frame_is_found_and_motion_frames_are_not() {
