@@ -555,8 +555,8 @@ impl Scheduled {
                 for j in 0..6 {
                     let x = if j % 2 == 0 { 24.0 } else { STANCE_X };
                     let takeoff = JACK_TAKEOFF + j as f32;
-                    for foot in 0..2 {
-                        step(foot, takeoff, takeoff + 0.5, at(SIDE[foot] * x, 0.0), style);
+                    for (foot, side) in SIDE.into_iter().enumerate() {
+                        step(foot, takeoff, takeoff + 0.5, at(side * x, 0.0), style);
                     }
                 }
             }
@@ -656,7 +656,7 @@ impl Scheduled {
                 // Lean back into each kick; the arm opposite the kicking leg swings forward.
                 let k = ((u - 0.2) / 2.0).floor().clamp(0.0, 3.0);
                 let lean = hump(((u - 0.2 - 2.0 * k) / 1.6).clamp(0.0, 1.0));
-                let kicking = if k as usize % 2 == 0 { lead(d) } else { 1 - lead(d) };
+                let kicking = if (k as usize).is_multiple_of(2) { lead(d) } else { 1 - lead(d) };
                 pose.pelvis.y = -2.0 * lean;
                 pose.hips.x = -0.12 * a * lean;
                 pose.spine.x = -0.06 * lean;
@@ -914,8 +914,7 @@ fn pose_frame(frame: &mut Frame, schedule: &[Scheduled], feet: &[FootTarget; 2],
     // the Euler singularity of the middle one (Y at ±90°).
     let chest = frame.world_rotation[SPINE1];
     let rest_pole = Vec3::NEG_Y;
-    for side in 0..2 {
-        let [_, arm, fore, hand] = ARM[side];
+    for (side, [_, arm, fore, hand]) in ARM.into_iter().enumerate() {
         let wrist = frame.world_position[arm] + chest * pose.hands[side];
         frame.solve_limb([arm, fore, hand], wrist, chest * pose.elbows[side], rest_pole);
         frame.local[hand] = Quat::from_axis_angle(frame.rest_hinge(fore, rest_pole), pose.wrists[side]);

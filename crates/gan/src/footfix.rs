@@ -26,8 +26,8 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool]) {
         }
         let on: Vec<bool> = (0..frames).map(|t| contacts[t * feet.len() + f]).collect();
         let targets = plant_targets(&on, |t| world_pos[t * n + ankle]);
-        for t in 0..frames {
-            let Some((target, weight)) = targets[t] else { continue };
+        for (t, &planted) in targets.iter().enumerate() {
+            let Some((target, weight)) = planted else { continue };
             let at = |j: usize| t * n + j;
             let desired = world_pos[at(ankle)].lerp(target, weight);
             let (hip_local, knee_local) = two_bone_ik(

@@ -142,10 +142,10 @@ fn feet_by_topology(skeleton: &Skeleton, positions: &[Vec3], end_sites: &[Option
     let mut feet = Vec::new();
     for (_, leaf) in best {
         feet.push(leaf);
-        if let Some(parent) = skeleton.parent(leaf).filter(|&p| skeleton.parent(p).is_some()) {
-            if above(parent) <= 0.15 * height {
-                feet.push(parent);
-            }
+        if let Some(parent) = skeleton.parent(leaf).filter(|&p| skeleton.parent(p).is_some())
+            && above(parent) <= 0.15 * height
+        {
+            feet.push(parent);
         }
     }
     feet.sort_unstable();
@@ -191,7 +191,7 @@ pub fn foot_speeds(motion: &Motion, feet: &[usize]) -> Vec<f32> {
 
 /// Speeds from world positions (`frames × joints`, `joints` per frame).
 pub(crate) fn speeds_of(positions: &[Vec3], joints: usize, feet: &[usize], fps: f32) -> Vec<f32> {
-    let frames = if joints == 0 { 0 } else { positions.len() / joints };
+    let frames = positions.len().checked_div(joints).unwrap_or(0);
     let at = |f: usize, j: usize| positions[f * joints + j];
     let mut speeds = Vec::with_capacity(frames * feet.len());
     for f in 0..frames {

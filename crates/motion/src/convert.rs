@@ -177,9 +177,8 @@ mod tests {
         for spin in 3..6 {
             let mut bvh = sample_bvh(frames);
             for f in 0..frames {
-                let row = &mut bvh.values[f * 11..f * 11 + 11];
-                for c in 3..6 {
-                    row[c] = if c == spin { 4.0 * f as f32 } else { 10.0 * (f as f32 * 0.1 + c as f32).sin() };
+                for (c, value) in (3..).zip(&mut bvh.values[f * 11 + 3..f * 11 + 6]) {
+                    *value = if c == spin { 4.0 * f as f32 } else { 10.0 * (f as f32 * 0.1 + c as f32).sin() };
                 }
             }
             let back = Motion::from_bvh(&bvh).to_bvh();

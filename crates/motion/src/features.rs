@@ -194,11 +194,11 @@ impl Features {
             }
         }
         let translations = next;
-        for j in 1..n {
+        for (j, joint) in joints.iter_mut().enumerate().skip(1) {
             let moves =
                 (1..frames).any(|f| (motion.translations[f * n + j] - motion.translations[j]).abs().max_element() > reach);
             if moves && !excluded.contains(&j) {
-                joints[j].translation = Some(next);
+                joint.translation = Some(next);
                 next += 3;
             }
         }
@@ -461,6 +461,6 @@ mod tests {
         let left: Vec<f32> = (0..60).map(|f| features.data[f * channels + c]).collect();
         let right: Vec<f32> = (0..60).map(|f| features.data[f * channels + c + 1]).collect();
         assert!(left.iter().all(|&v| v == 1.0));
-        assert!(right.iter().any(|&v| v == 0.0), "the swinging right foot moves");
+        assert!(right.contains(&0.0), "the swinging right foot moves");
     }
 }
