@@ -58,7 +58,8 @@ pub fn draw(canvas: &HtmlCanvasElement, points: &[Point], levels: usize) {
     let _ = c.fill_text(&format!("1e{hi}"), w - 30.0 * ratio, 11.0 * ratio);
     let _ = c.fill_text(&format!("1e{lo}"), w - 30.0 * ratio, h - 14.0 * ratio);
 
-    let series: [(&str, fn(&Point) -> f32); 2] = [
+    type Series = (&'static str, fn(&Point) -> f32);
+    let series: [Series; 2] = [
         (if dark { "#6b9cff" } else { "#2f6fde" }, |p| p.reconstruction),
         (if dark { "#fb923c" } else { "#c2410c" }, |p| p.critic),
     ];
