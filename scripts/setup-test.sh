@@ -13,5 +13,13 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${need_apt[@]}"
 fi
 
+# cargo-fuzz for the fuzz smoke run, cargo-deny for the licence check; built like the app's tools.
+export PATH="$HOME/.cargo/bin:$PATH"
+tools_target="${MOTIF_TOOLS_TARGET:-$HOME/.cache/motif-tools-target}"
+[ "$(cargo fuzz --version 2>/dev/null)" = "cargo-fuzz 0.13.2" ] \
+  || cargo install cargo-fuzz --version 0.13.2 --locked --target-dir "$tools_target"
+[ "$(cargo deny --version 2>/dev/null)" = "cargo-deny 0.20.2" ] \
+  || cargo install cargo-deny --version 0.20.2 --locked --target-dir "$tools_target"
+
 # The browser tests need the app's wasm toolchain and Chromium.
 scripts/setup-app.sh --test
