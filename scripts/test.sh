@@ -9,12 +9,13 @@ export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/motif-target}"
 export PATH="$HOME/.cargo/bin:$PATH"
 
 declare -A spent=()
-# timed STEP COMMAND...: runs COMMAND, adding its wall seconds to STEP.
+# timed STEP COMMAND...: runs COMMAND, adding its wall seconds to STEP (also when it fails).
 timed() {
-  local step=$1 start=$SECONDS
+  local step=$1 start=$SECONDS status=0
   shift
-  "$@"
+  "$@" || status=$?
   spent[$step]=$((${spent[$step]:-0} + SECONDS - start))
+  return "$status"
 }
 split() {
   echo "time split:"
@@ -28,7 +29,7 @@ timed lints cargo fmt --all --check
 # The fuzz target and the wasm benches are workspaces of their own, outside `--all`.
 timed lints rustfmt --check --edition 2024 fuzz/fuzz_targets/*.rs benches/wasm-*/lib.rs
 # --release: build scripts and proc macros are then the ones the release build uses, built once.
-timed lints cargo clippy --release --locked --workspace --all-targets -- -D warnings
+timed lints cargo clippy --release --locked --workspace --all-targets --keep-going -- -D warnings
 
 timed installs scripts/setup-test.sh
 
