@@ -15,8 +15,7 @@ pub struct Point {
 
 pub fn draw(canvas: &HtmlCanvasElement, points: &[Point], levels: usize) {
     let ratio = dom::window().device_pixel_ratio();
-    let (w, h) =
-        ((canvas.client_width().max(1) as f64 * ratio) as u32, (canvas.client_height().max(1) as f64 * ratio) as u32);
+    let (w, h) = ((canvas.client_width().max(1) as f64 * ratio) as u32, (canvas.client_height().max(1) as f64 * ratio) as u32);
     if canvas.width() != w || canvas.height() != h {
         canvas.set_width(w);
         canvas.set_height(h);
@@ -59,7 +58,8 @@ pub fn draw(canvas: &HtmlCanvasElement, points: &[Point], levels: usize) {
     let _ = c.fill_text(&format!("1e{hi}"), w - 30.0 * ratio, 11.0 * ratio);
     let _ = c.fill_text(&format!("1e{lo}"), w - 30.0 * ratio, h - 14.0 * ratio);
 
-    let series: [(&str, fn(&Point) -> f32); 2] = [
+    type Series = (&'static str, fn(&Point) -> f32);
+    let series: [Series; 2] = [
         (if dark { "#6b9cff" } else { "#2f6fde" }, |p| p.reconstruction),
         (if dark { "#fb923c" } else { "#c2410c" }, |p| p.critic),
     ];
@@ -69,11 +69,7 @@ pub fn draw(canvas: &HtmlCanvasElement, points: &[Point], levels: usize) {
         c.begin_path();
         for (i, p) in points.iter().enumerate() {
             // Each level starts its own line.
-            if i == 0 || points[i - 1].level != p.level {
-                c.move_to(x(i), y(value(p)))
-            } else {
-                c.line_to(x(i), y(value(p)))
-            }
+            if i == 0 || points[i - 1].level != p.level { c.move_to(x(i), y(value(p))) } else { c.line_to(x(i), y(value(p))) }
         }
         c.stroke();
     }
