@@ -64,11 +64,6 @@ pub struct Ground<'a> {
     pub tolerance: f32,
 }
 
-/// Lowest height each foot reaches: the ground the original stands on.
-pub fn ground_heights(positions: &[Vec3], joints: usize, feet: &[usize], up: usize) -> Vec<f32> {
-    feet.iter().map(|&f| positions.iter().skip(f).step_by(joints.max(1)).map(|p| p[up]).fold(f32::INFINITY, f32::min)).collect()
-}
-
 /// Mean horizontal speed of feet over the frame steps where they stay planted, units per second
 /// (0 when no foot is ever planted).
 pub fn foot_skating(positions: &[Vec3], joints: usize, frame_time: f64, ground: &Ground) -> f64 {
@@ -107,7 +102,7 @@ mod tests {
     fn sliding_planted_foot_skates_and_clean_steps_do_not() {
         let feet = [1, 2];
         let clean = stepping(200, 0.0);
-        let heights = ground_heights(&clean, 3, &feet, 1);
+        let heights = motif_motion::contacts::floor_heights(&clean, 3, &feet, 1);
         let ground = Ground { up: 1, feet: &feet, heights: &heights, tolerance: 0.01 };
         assert!(foot_skating(&clean, 3, 1.0 / 30.0, &ground) < 1e-9);
         let sliding = stepping(200, 0.01);

@@ -12,14 +12,12 @@ pub mod patch;
 
 pub use patch::{PatchScores, patch_scores};
 
-use motif_motion::contacts::{contact_labels, find_feet_in};
+use motif_motion::Motion;
+use motif_motion::contacts::{contact_labels, find_feet_in, floor_heights};
 use motif_motion::features::FeatureOptions;
 use motif_motion::rotation::quat_to_6d;
-use motif_motion::Motion;
 
-/// A foot is planted (for foot skating) within this many skeleton heights of its lowest point in
-/// the original.
-pub const PLANT_TOLERANCE: f32 = 0.03;
+pub use motif_motion::contacts::PLANT_TOLERANCE;
 /// Root paths shorter than this (skeleton heights) count as this long in the drift ratio, so a
 /// dance on the spot does not turn a few centimetres into a huge ratio.
 pub const MIN_ROOT_EXTENT: f64 = 0.05;
@@ -51,13 +49,33 @@ pub struct Column {
 
 impl Metrics {
     pub const COLUMNS: [Column; 7] = [
-        Column { name: "coverage", label: "coverage", reading: "share of the original's 30-frame windows found in the result; higher is better" },
-        Column { name: "global_diversity", label: "global div.", reading: "cost of explaining the result by copied ≥30-frame segments; 0 = a copy, higher = more new" },
-        Column { name: "local_diversity", label: "local div.", reading: "cost of each 15-frame window's nearest original window; 0 = copied snippets" },
-        Column { name: "foot_skating", label: "foot skate (h/s)", reading: "speed of planted feet in skeleton heights per second; lower is better" },
+        Column {
+            name: "coverage",
+            label: "coverage",
+            reading: "share of the original's 30-frame windows found in the result; higher is better",
+        },
+        Column {
+            name: "global_diversity",
+            label: "global div.",
+            reading: "cost of explaining the result by copied ≥30-frame segments; 0 = a copy, higher = more new",
+        },
+        Column {
+            name: "local_diversity",
+            label: "local div.",
+            reading: "cost of each 15-frame window's nearest original window; 0 = copied snippets",
+        },
+        Column {
+            name: "foot_skating",
+            label: "foot skate (h/s)",
+            reading: "speed of planted feet in skeleton heights per second; lower is better",
+        },
         Column { name: "jitter", label: "jitter (h/s³)", reading: "mean jerk; compare with the original's" },
         Column { name: "speed_ratio", label: "speed ratio", reading: "mean joint speed over the original's; 1 keeps the tempo" },
-        Column { name: "root_drift", label: "root drift", reading: "extent of the root path over the original's; 1 uses the same space" },
+        Column {
+            name: "root_drift",
+            label: "root drift",
+            reading: "extent of the root path over the original's; 1 uses the same space",
+        },
     ];
 
     /// Values in [`Metrics::COLUMNS`] order; `None` where a clip is too short for a window.
@@ -108,7 +126,7 @@ pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
     let joints = original.skeleton.len();
     let (p, q) = (original.world_positions(), result.world_positions());
     let up = original.up_axis();
-    let heights = kinematic::ground_heights(&p, joints, &feet, up);
+    let heights = floor_heights(&p, joints, &feet, up);
     let ground = kinematic::Ground { up, feet: &feet, heights: &heights, tolerance: PLANT_TOLERANCE * height as f32 };
     let speed = kinematic::mean_joint_speed(&p, joints, original.frame_time);
     let extent = |positions| kinematic::horizontal_extent(positions, joints, 0, up).max(MIN_ROOT_EXTENT * height);

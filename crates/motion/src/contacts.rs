@@ -205,6 +205,32 @@ pub(crate) fn speeds_of(positions: &[Vec3], joints: usize, feet: &[usize], fps: 
     speeds
 }
 
+/// A foot is on the floor within this many skeleton heights of the lowest point it reaches in its
+/// clip (the metrics' foot skating and the GAN's foot fix use the same rule).
+pub const PLANT_TOLERANCE: f32 = 0.03;
+
+/// Lowest height each foot reaches along `up`: the floor a clip stands on.
+pub fn floor_heights(positions: &[Vec3], joints: usize, feet: &[usize], up: usize) -> Vec<f32> {
+    feet.iter().map(|&f| positions.iter().skip(f).step_by(joints.max(1)).map(|p| p[up]).fold(f32::INFINITY, f32::min)).collect()
+}
+
+/// Row-major `frames × feet`: the foot is within [`PLANT_TOLERANCE`] of `floors` and moves slower
+/// than `speed` skeleton heights per second, i.e. it stands on the floor.
+pub fn standing(motion: &Motion, feet: &[usize], floors: &[f32], up: usize, speed: f32) -> Vec<bool> {
+    let height = motion.skeleton.height();
+    let positions = motion.world_positions();
+    let speeds = speeds_of(&positions, motion.skeleton.len(), feet, motion.fps() as f32);
+    let n = motion.skeleton.len();
+    speeds
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| {
+            let (frame, k) = (i / feet.len(), i % feet.len());
+            s < speed * height && positions[frame * n + feet[k]][up] <= floors[k] + PLANT_TOLERANCE * height
+        })
+        .collect()
+}
+
 /// Contact labels, row-major `frames × feet`: a foot touches the ground while its speed is under
 /// `speed` skeleton heights per second.
 pub fn contact_labels(motion: &Motion, feet: &[usize], speed: f32) -> Vec<bool> {

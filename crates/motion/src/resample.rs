@@ -1,6 +1,10 @@
-//! Changing a clip's frame rate or its number of frames: rotations by slerp, translations by lerp.
+//! Changing a clip's frame rate or its number of frames by Catmull-Rom splines through the frames
+//! (rotations as sign-aligned quaternions, renormalised): smooth in velocity, so upsampling a
+//! 30 fps result to a 120 fps clip adds no jerk at the original frames (a straight-line blend
+//! would, at every one of them).
 
 use super::Motion;
+use glam::{Quat, Vec4};
 
 /// The highest rate a clip is resampled to: above any capture system's, low enough that a typo
 /// cannot ask for gigabytes.
@@ -59,28 +63,54 @@ impl Motion {
     }
 
     /// Frames at fractional source indices, each in `0..=frames-1`, played at `frame_time`
-    /// (the length-changing methods build on this).
+    /// (the length-changing methods build on this). Whole indices give the frames unchanged.
     pub fn sample(&self, times: &[f64], frame_time: f64) -> Motion {
         let n = self.skeleton.len();
         let last = self.frames().saturating_sub(1);
         let mut rotations = Vec::with_capacity(times.len() * n);
         let mut translations = Vec::with_capacity(times.len() * n);
         for &time in times {
-            let below = (time.floor() as usize).min(last);
+            let below = (time.floor().max(0.0) as usize).min(last);
             let above = (below + 1).min(last);
             let t = (time - below as f64) as f32;
-            let (r0, r1) = (self.frame_rotations(below), self.frame_rotations(above));
-            let (p0, p1) = (self.frame_translations(below), self.frame_translations(above));
             if t == 0.0 || below == above {
-                rotations.extend_from_slice(r0);
-                translations.extend_from_slice(p0);
-            } else {
-                rotations.extend(r0.iter().zip(r1).map(|(a, b)| a.slerp(*b, t).normalize()));
-                translations.extend(p0.iter().zip(p1).map(|(a, b)| a.lerp(*b, t)));
+                rotations.extend_from_slice(self.frame_rotations(below));
+                translations.extend_from_slice(self.frame_translations(below));
+                continue;
+            }
+            // Past either end the neighbour is extrapolated along the last step, which keeps
+            // straight lines straight there too.
+            let (before, after) = (below.checked_sub(1), (above < last).then_some(above + 1));
+            let (r1, r2) = (self.frame_rotations(below), self.frame_rotations(above));
+            let (p1, p2) = (self.frame_translations(below), self.frame_translations(above));
+            for j in 0..n {
+                let q1 = Vec4::from(r1[j]);
+                let align = |q: Quat| if Vec4::from(q).dot(q1) < 0.0 { -Vec4::from(q) } else { Vec4::from(q) };
+                let q2 = align(r2[j]);
+                let q0 = before.map_or(q1 * 2.0 - q2, |f| align(self.frame_rotations(f)[j]));
+                let q3 = after.map_or(q2 * 2.0 - q1, |f| align(self.frame_rotations(f)[j]));
+                rotations.push(Quat::from_vec4(catmull_rom([q0, q1, q2, q3], t)).normalize());
+                let p0 = before.map_or(p1[j] * 2.0 - p2[j], |f| self.frame_translations(f)[j]);
+                let p3 = after.map_or(p2[j] * 2.0 - p1[j], |f| self.frame_translations(f)[j]);
+                translations.push(catmull_rom([p0, p1[j], p2[j], p3], t));
             }
         }
         Motion { skeleton: self.skeleton.clone(), frame_time, rotations, translations }
     }
+}
+
+/// The uniform Catmull-Rom spline through `p[1]` (t = 0) and `p[2]` (t = 1), with `p[0]` and `p[3]`
+/// setting the tangents. It passes through every frame and reproduces straight lines exactly.
+fn catmull_rom<T>(p: [T; 4], t: f32) -> T
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Sub<Output = T> + std::ops::Mul<f32, Output = T>,
+{
+    let (t2, t3) = (t * t, t * t * t);
+    let a = p[1] * 2.0;
+    let b = (p[2] - p[0]) * t;
+    let c = (p[0] * 2.0 - p[1] * 5.0 + p[2] * 4.0 - p[3]) * t2;
+    let d = (p[1] * 3.0 - p[0] - p[2] * 3.0 + p[3]) * t3;
+    (a + b + c + d) * 0.5
 }
 
 #[cfg(test)]
