@@ -161,7 +161,9 @@ fn main() {
         );
         let frames = 1000;
         let start = Instant::now();
-        let out = model.generate(&flex, frames.min(model.input_frames() * 8), &GenerateOptions { foot_fix: false, ..Default::default() }).unwrap();
+        let out = model
+            .generate(&flex, frames.min(model.input_frames() * 8), &GenerateOptions { foot_fix: false, ..Default::default() })
+            .unwrap();
         let per_1000 = start.elapsed().as_secs_f64() * 1000.0 / out.frames() as f64;
         let contacts: Vec<bool> = (0..out.frames() * model.features.layout.feet.len()).map(|i| (i / 7) % 3 != 0).collect();
         let mut fixed = out.clone();

@@ -6,6 +6,7 @@
 //!   2× without them (what the post-processing changes);
 //! - inter-sample diversity between the 2× samples (0 = they copy each other);
 //! - foot skate and jitter over the original's, speed ratio, root drift.
+//!
 //! Means ± standard deviation over training seeds.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
@@ -203,7 +204,9 @@ fn main() {
         }
     });
     let results = results.into_inner().unwrap();
-    println!("\n| clip | training CPU s | floor global / local | 2× coverage | 2× global div. | 2× local div. | inter-sample | skate ×orig | jitter ×orig | speed | drift | 2× raw global div. | raw skate ×orig | 0.5× coverage | 0.5× global div. | 0.5× speed |");
+    println!(
+        "\n| clip | training CPU s | floor global / local | 2× coverage | 2× global div. | 2× local div. | inter-sample | skate ×orig | jitter ×orig | speed | drift | 2× raw global div. | raw skate ×orig | 0.5× coverage | 0.5× global div. | 0.5× speed |"
+    );
     println!("|---|{}", "---:|".repeat(15));
     for (c, (name, _)) in loaded.iter().enumerate() {
         let runs: Vec<&Run> = results.iter().filter(|(k, _)| *k == c).map(|(_, r)| r).collect();

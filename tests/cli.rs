@@ -183,13 +183,19 @@ fn refusal(args: &[&str]) -> String {
 #[test]
 fn convert_refuses_a_frame_rate_of_a_billion() {
     let out = scratch("fast.bvh");
-    assert_eq!(refusal(&["convert", "{}", "-o", out.to_str().unwrap(), "--fps", "1e9"]), "motif: --fps: 1000000000 fps is above the 1000 fps limit");
+    assert_eq!(
+        refusal(&["convert", "{}", "-o", out.to_str().unwrap(), "--fps", "1e9"]),
+        "motif: --fps: 1000000000 fps is above the 1000 fps limit"
+    );
 }
 
 #[test]
 fn convert_refuses_a_nan_frame_rate() {
     let out = scratch("nan.bvh");
-    assert_eq!(refusal(&["convert", "{}", "-o", out.to_str().unwrap(), "--fps", "NaN"]), "motif: --fps: NaN is not a positive frame rate");
+    assert_eq!(
+        refusal(&["convert", "{}", "-o", out.to_str().unwrap(), "--fps", "NaN"]),
+        "motif: --fps: NaN is not a positive frame rate"
+    );
 }
 
 #[test]
@@ -199,7 +205,10 @@ fn compare_refuses_a_ratio_of_a_million() {
 
 #[test]
 fn compare_refuses_zero_frames() {
-    assert_eq!(refusal(&["compare", "{}", "--frames", "0", "--no-gan"]), "motif: --frames: 0 frames is outside 0.25×–8× of the input's 40 (10–320 frames)");
+    assert_eq!(
+        refusal(&["compare", "{}", "--frames", "0", "--no-gan"]),
+        "motif: --frames: 0 frames is outside 0.25×–8× of the input's 40 (10–320 frames)"
+    );
 }
 
 #[test]
@@ -210,13 +219,17 @@ fn compare_refuses_negative_seconds() {
 #[test]
 fn resize_refuses_a_nan_ratio() {
     let out = scratch("nan-ratio.bvh");
-    assert_eq!(refusal(&["resize", "{}", "--ratio", "nan", "--method", "drop", "-o", out.to_str().unwrap()]), "motif: --ratio: NaN is not a number");
+    assert_eq!(
+        refusal(&["resize", "{}", "--ratio", "nan", "--method", "drop", "-o", out.to_str().unwrap()]),
+        "motif: --ratio: NaN is not a number"
+    );
 }
 
 #[test]
 fn resize_refuses_a_structure_level_past_the_finest() {
     let out = scratch("structure.bvh");
-    let line = refusal(&["resize", "{}", "--ratio", "2", "--preset", "tiny", "--keep-structure", "99", "-o", out.to_str().unwrap()]);
+    let line =
+        refusal(&["resize", "{}", "--ratio", "2", "--preset", "tiny", "--keep-structure", "99", "-o", out.to_str().unwrap()]);
     assert!(line.starts_with("motif: --keep-structure: 99 is past the pyramid's finest level"), "{line}");
 }
 
@@ -237,7 +250,18 @@ fn the_largest_seed_resizes() {
     let path = scratch("seed-max-in.bvh");
     std::fs::write(&path, swinging(40)).unwrap();
     let output = scratch("seed-max.bvh");
-    let out = motif(&["resize", path.to_str().unwrap(), "--ratio", "2", "--method", "match", "--seed", "18446744073709551615", "-o", output.to_str().unwrap()]);
+    let out = motif(&[
+        "resize",
+        path.to_str().unwrap(),
+        "--ratio",
+        "2",
+        "--method",
+        "match",
+        "--seed",
+        "18446744073709551615",
+        "-o",
+        output.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(motif_bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap().frames(), 80);
 }
@@ -248,7 +272,8 @@ fn a_ratio_of_exactly_a_quarter_resizes() {
     let path = scratch("quarter-in.bvh");
     std::fs::write(&path, swinging(41)).unwrap();
     let output = scratch("quarter.bvh");
-    let out = motif(&["resize", path.to_str().unwrap(), "--ratio", "0.25", "--method", "resample", "-o", output.to_str().unwrap()]);
+    let out =
+        motif(&["resize", path.to_str().unwrap(), "--ratio", "0.25", "--method", "resample", "-o", output.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(motif_bvh::read(&std::fs::read_to_string(&output).unwrap()).unwrap().frames(), 11);
 }
@@ -297,7 +322,16 @@ fn a_bvh_file_given_as_a_model_is_refused_in_one_line() {
     let path = scratch("not-a-model-in.bvh");
     std::fs::write(&path, swinging(40)).unwrap();
     let output = scratch("not-a-model.bvh");
-    let out = motif(&["resize", path.to_str().unwrap(), "--ratio", "2", "--model", path.to_str().unwrap(), "-o", output.to_str().unwrap()]);
+    let out = motif(&[
+        "resize",
+        path.to_str().unwrap(),
+        "--ratio",
+        "2",
+        "--model",
+        path.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+    ]);
     assert!(!out.status.success());
     let stderr = String::from_utf8(out.stderr).unwrap();
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");

@@ -13,7 +13,7 @@ pub fn preset_label(preset: Preset) -> &'static str {
     match preset {
         Preset::Fast => "fast",
         Preset::Balanced => "balanced",
-        Preset::Quality => "quality (slow)",
+        Preset::Quality => "quality (2× slower: truer feet, less variety)",
         Preset::Tiny => "tiny test (seconds, rough)",
     }
 }

@@ -121,8 +121,7 @@ impl Component for App {
 
     fn create(ctx: &Context<Self>) -> Self {
         let link = ctx.link().clone();
-        let keys =
-            wasm_bindgen::closure::Closure::<dyn FnMut(KeyboardEvent)>::new(move |e| link.send_message(Msg::Key(e)));
+        let keys = wasm_bindgen::closure::Closure::<dyn FnMut(KeyboardEvent)>::new(move |e| link.send_message(Msg::Key(e)));
         let _ = dom::document().add_event_listener_with_callback("keydown", keys.as_ref().unchecked_ref());
         let link = ctx.link().clone();
         let (engine, engine_error) = match client::Engine::spawn(move |reply| link.send_message(Msg::Engine(reply))) {
@@ -142,11 +141,7 @@ impl Component for App {
             engine,
             device: None,
             target: Length { unit: Unit::Ratio, value: 2.0 },
-            preset: shared
-                .preset
-                .clone()
-                .filter(|p| motif_gan::Preset::parse(p).is_some())
-                .unwrap_or_else(|| "fast".into()),
+            preset: shared.preset.clone().filter(|p| motif_gan::Preset::parse(p).is_some()).unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),
             training: Training::Idle,

@@ -2,9 +2,9 @@
 //! yew escapes every string it renders, so file names and messages from files are safe as text.
 
 use super::length;
-use motif_motion::length::{Length, MAX_RATIO, MIN_RATIO, Unit, duration};
 use super::{App, Msg, Training, engine};
 use motif_gan::Preset;
+use motif_motion::length::{Length, MAX_RATIO, MIN_RATIO, Unit, duration};
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
 
@@ -40,11 +40,11 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
     let (frames, frame_time) = (clip.performance_frames, clip.bvh.frame_time);
     let target = app.target.nearest(frames, frame_time).unwrap_or(0);
     let ratio = target as f64 / frames.max(1) as f64;
-    let onunit = link
-        .callback(|e: Event| Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()).unwrap_or(Unit::Frames)));
+    let onunit = link.callback(|e: Event| {
+        Msg::Unit(Unit::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()).unwrap_or(Unit::Frames))
+    });
     // An unfinished number ("1.") reads as NaN and is ignored until it parses.
-    let onvalue =
-        link.callback(|e: InputEvent| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
+    let onvalue = link.callback(|e: InputEvent| Msg::Length(e.target_unchecked_into::<HtmlInputElement>().value_as_number()));
     let onslider = {
         let unit = app.target.unit;
         link.callback(move |e: InputEvent| {
@@ -53,8 +53,7 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
             Msg::Length(wanted.value)
         })
     };
-    let onpreset =
-        link.callback(|e: Event| Msg::Preset(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()));
+    let onpreset = link.callback(|e: Event| Msg::Preset(e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()));
     let running = matches!(app.training, Training::Running { .. });
     let unit_option = |label: &'static str, unit: Unit| {
         html! { <option value={unit.name()} selected={app.target.unit == unit}>{label}</option> }
@@ -153,8 +152,8 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
         let seed = e.target_unchecked_into::<HtmlInputElement>().value_as_number();
         (seed.is_finite() && seed >= 0.0).then(|| Msg::Seed(seed as u64))
     });
-    let onstructure = link
-        .callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
+    let onstructure =
+        link.callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
     let levels = *levels;
     let share_disabled = app.clip.as_ref().is_none_or(|c| c.source.share_value().is_none()) || app.result.is_none();
     html! {
@@ -196,11 +195,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
 }
 
 fn structure_text(level: usize) -> String {
-    if level == 0 {
-        "free: new order of moves".into()
-    } else {
-        format!("keep the original's order above level {level}")
-    }
+    if level == 0 { "free: new order of moves".into() } else { format!("keep the original's order above level {level}") }
 }
 
 /// Seconds as "12 s" or "3 min 5 s".

@@ -4,11 +4,11 @@
 //! Every track is sampled at the same time in seconds, so clips of different rates stay in sync.
 
 use super::dom;
+use crate::view::{Camera, View, upright};
+use glam::Vec3;
 use motif_motion::Motion;
 use motif_motion::contacts;
 use motif_motion::features::FeatureOptions;
-use crate::view::{Camera, View, upright};
-use glam::Vec3;
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::JsCast;
@@ -77,9 +77,7 @@ impl Track {
     }
 
     fn bounds(&self) -> (Vec3, Vec3) {
-        self.positions
-            .iter()
-            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+        self.positions.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
     }
 }
 
@@ -394,18 +392,8 @@ impl Viewer {
         for i in -cells..=cells {
             let offset = i as f32 * self.cell;
             let (x, z) = (cx * self.cell + offset, cz * self.cell + offset);
-            segment(
-                view,
-                c,
-                Vec3::new(x, self.ground, cz * self.cell - half),
-                Vec3::new(x, self.ground, cz * self.cell + half),
-            );
-            segment(
-                view,
-                c,
-                Vec3::new(cx * self.cell - half, self.ground, z),
-                Vec3::new(cx * self.cell + half, self.ground, z),
-            );
+            segment(view, c, Vec3::new(x, self.ground, cz * self.cell - half), Vec3::new(x, self.ground, cz * self.cell + half));
+            segment(view, c, Vec3::new(cx * self.cell - half, self.ground, z), Vec3::new(cx * self.cell + half, self.ground, z));
         }
         c.stroke();
     }

@@ -17,7 +17,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {
-    let dance = demo::generate(&Options { seconds: args.seconds, seed: args.seed }).map_err(|why| Failure::flag("seconds", why))?;
+    let dance =
+        demo::generate(&Options { seconds: args.seconds, seed: args.seed }).map_err(|why| Failure::flag("seconds", why))?;
     let text = motif_bvh::write(&dance.to_bvh());
     std::fs::write(&args.output, &text).map_err(|e| Failure::io(&args.output, e))?;
     let moves: Vec<&str> = dance.segments.iter().map(|s| s.kind.name()).collect();

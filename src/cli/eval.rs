@@ -48,7 +48,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
     let samples: Vec<Motion> = results.into_iter().map(|(_, _, m)| m).collect();
     match inter_sample_diversity(&samples) {
-        Some(d) => println!("\ninter-sample diversity {d:.3}   mean global diversity of each result against each other one; 0 = they copy each other"),
+        Some(d) => println!(
+            "\ninter-sample diversity {d:.3}   mean global diversity of each result against each other one; 0 = they copy each other"
+        ),
         None => println!("\ninter-sample diversity –   (results on different skeletons, or too short)"),
     }
     Ok(())

@@ -54,7 +54,8 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let _ = writeln!(svg, r##"<rect width="100%" height="100%" fill="#fff"/>"##);
     for k in 0..cells {
         let x = LABEL + (k as f64 + 0.5) * CELL;
-        let _ = writeln!(svg, r##"<text x="{x:.1}" y="14" text-anchor="middle" fill="#666">{:.2} s</text>"##, k as f64 * args.every);
+        let _ =
+            writeln!(svg, r##"<text x="{x:.1}" y="14" text-anchor="middle" fill="#666">{:.2} s</text>"##, k as f64 * args.every);
     }
     for (r, (name, motion)) in rows.iter().enumerate() {
         let base = 24.0 + row_height * (r as f64 + 1.0) - 8.0;

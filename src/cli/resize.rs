@@ -41,7 +41,7 @@ pub struct GanArgs {
     /// Seed for the generated variation (same seed and device give the same output).
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub seed: u64,
-    /// fast, balanced or quality.
+    /// fast, balanced (most variety), quality (GANimator-style critic: truer feet and coverage, less variety, 2× slower) or tiny (seconds, rough).
     #[arg(long, default_value = "balanced", value_parser = parse_preset)]
     pub preset: Preset,
     #[arg(long, value_enum, default_value = "flex")]
@@ -166,7 +166,10 @@ fn train(motion: &Motion, args: &GanArgs, device: &burn::prelude::Device) -> Res
 fn check_structure(level: usize, levels: usize) -> Result<(), Failure> {
     if level >= levels {
         let top = levels.saturating_sub(1);
-        return Err(Failure::flag("keep-structure", format!("{level} is past the pyramid's finest level, {top} (0 = free generation)")));
+        return Err(Failure::flag(
+            "keep-structure",
+            format!("{level} is past the pyramid's finest level, {top} (0 = free generation)"),
+        ));
     }
     Ok(())
 }

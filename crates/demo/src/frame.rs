@@ -1,15 +1,15 @@
 //! Posing one frame: the moves' poses blended, the pelvis placed over the feet, then the limbs
 //! solved towards the feet's and hands' targets.
 
+use crate::STAND_Y;
 use crate::easing::{smooth_min, smoothstep};
 use crate::pose::Pose;
 use crate::schedule::{Scheduled, weight};
 use crate::skeleton::{ARM, HEAD, HIPS, LEG, LOWER_BACK, NECK1, SIDE, SPINE1};
 use crate::steps::FootTarget;
-use crate::STAND_Y;
+use glam::{Quat, Vec2, Vec3};
 use motif_motion::ik::{self, TwoBone};
 use motif_motion::{Skeleton, forward_kinematics};
-use glam::{Quat, Vec2, Vec3};
 
 /// Share of full leg length a leg may stretch to; beyond it the pelvis is lowered.
 const REACH: f32 = 0.995;
@@ -138,8 +138,7 @@ impl<'a> Frame<'a> {
     fn pose_arms(&mut self, pose: &Pose) {
         let chest = self.world_rotation[SPINE1];
         let rest_pole = Vec3::NEG_Y;
-        for side in 0..2 {
-            let [_, arm, fore, hand] = ARM[side];
+        for (side, &[_, arm, fore, hand]) in ARM.iter().enumerate() {
             let wrist = self.world_position[arm] + chest * pose.hands[side];
             self.solve_limb([arm, fore, hand], wrist, chest * pose.elbows[side], rest_pole);
             self.local[hand] = Quat::from_axis_angle(self.rest_hinge(fore, rest_pole), pose.wrists[side]);

@@ -15,9 +15,9 @@
 //! move), `steps` turns the step plan into foot targets, and `frame` poses one frame from them on
 //! the `skeleton`.
 
+use frame::Frame;
 use motif_bvh::Bvh;
 use motif_motion::Motion;
-use frame::Frame;
 use schedule::choreograph;
 use std::ops::Range;
 
@@ -196,9 +196,7 @@ mod tests {
         let (foot, toe) = (LEG[side][2], LEG[side][2] + 1);
         let positions = motion.world_positions();
         let ends = motion.world_end_sites();
-        (0..motion.frames())
-            .flat_map(|f| [positions[f * n + foot], positions[f * n + toe], ends[f * n + toe].unwrap()])
-            .collect()
+        (0..motion.frames()).flat_map(|f| [positions[f * n + foot], positions[f * n + toe], ends[f * n + toe].unwrap()]).collect()
     }
 
     #[test]
@@ -250,9 +248,7 @@ mod tests {
                 let forward = rotations[f * n + HIPS] * Vec3::Z;
                 let unturn = Quat::from_rotation_y(-forward.x.atan2(forward.z));
                 let hips = positions[f * n + HIPS];
-                let mut feature: Vec<f32> = (0..n)
-                    .flat_map(|j| (unturn * (positions[f * n + j] - hips)).to_array())
-                    .collect();
+                let mut feature: Vec<f32> = (0..n).flat_map(|j| (unturn * (positions[f * n + j] - hips)).to_array()).collect();
                 feature.push(hips.y);
                 feature
             })
@@ -272,16 +268,13 @@ mod tests {
         };
         // Leave out the cross-fades: one beat at each end of a move.
         let beat = (dance.segments[0].frames.len() as f32 / BEATS).round() as usize;
-        let cores: Vec<Range<usize>> =
-            dance.segments.iter().map(|s| s.frames.start + beat..s.frames.end - beat).collect();
+        let cores: Vec<Range<usize>> = dance.segments.iter().map(|s| s.frames.start + beat..s.frames.end - beat).collect();
         // Mean distance from each frame of `a` to its nearest frame of `b` (at least a beat
         // away in time, when `b` is `a`).
         let nearest = |a: &Range<usize>, b: &Range<usize>| -> f32 {
             let sum: f32 = a
                 .clone()
-                .map(|f| {
-                    b.clone().filter(|&g| g.abs_diff(f) >= beat).map(|g| distance(f, g)).fold(f32::INFINITY, f32::min)
-                })
+                .map(|f| b.clone().filter(|&g| g.abs_diff(f) >= beat).map(|g| distance(f, g)).fold(f32::INFINITY, f32::min))
                 .sum();
             sum / a.len() as f32
         };

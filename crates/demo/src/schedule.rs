@@ -1,11 +1,11 @@
 //! The choreography: which moves, in which order, where and when.
 
+use crate::easing::smoothstep;
 use crate::moves::{Move, turn};
 use crate::steps::{FootPlan, Plant, Style};
-use crate::easing::smoothstep;
 use crate::{ANKLE_Y, BEATS, STANCE_X};
-use motif_motion::rng::Rng;
 use glam::{Quat, Vec3};
+use motif_motion::rng::Rng;
 
 /// One move placed in time and space.
 #[derive(Clone, Copy, Debug)]

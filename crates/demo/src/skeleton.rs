@@ -1,8 +1,8 @@
 //! The 31-joint CMU-style skeleton the dance is made on, and the indices of the joints it poses.
 
+use glam::Vec3;
 use motif_bvh::{Channel, Joint};
 use motif_motion::Skeleton;
-use glam::Vec3;
 
 // Joint indices in file order (parents before children), as `skeleton` builds them.
 pub const HIPS: usize = 0;

@@ -88,15 +88,8 @@ impl FootPlan {
         let yaw = step.from.yaw + (step.to.yaw - step.from.yaw) * e;
         let lift = if style.ballistic { 4.0 * s * (1.0 - s) } else { hump(s) };
         let heading = Vec3::new(yaw.sin(), 0.0, yaw.cos());
-        let ankle = step.from.ankle.lerp(step.to.ankle, e)
-            + Vec3::Y * (style.height * lift)
-            + heading * (style.reach * hump(s).powi(2));
-        FootTarget {
-            ankle,
-            yaw,
-            pitch: style.pitch * hump(s),
-            swing: Some(s),
-            weight: 1.0 - style.unweight * hump(s),
-        }
+        let ankle =
+            step.from.ankle.lerp(step.to.ankle, e) + Vec3::Y * (style.height * lift) + heading * (style.reach * hump(s).powi(2));
+        FootTarget { ankle, yaw, pitch: style.pitch * hump(s), swing: Some(s), weight: 1.0 - style.unweight * hump(s) }
     }
 }

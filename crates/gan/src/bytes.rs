@@ -92,7 +92,8 @@ impl<'a> Reader<'a> {
         let corrupt = |m: &str| ModelError::Corrupt(m.to_string());
         let len = bytes.get(12..20).ok_or_else(|| corrupt("truncated header"))?;
         let len = u64::from_le_bytes(len.try_into().unwrap()) as usize;
-        let payload = bytes.get(20..20usize.saturating_add(len)).ok_or_else(|| corrupt("truncated (payload shorter than declared)"))?;
+        let payload =
+            bytes.get(20..20usize.saturating_add(len)).ok_or_else(|| corrupt("truncated (payload shorter than declared)"))?;
         let sum = bytes.get(20 + len..28 + len).ok_or_else(|| corrupt("truncated (checksum missing)"))?;
         if bytes.len() != 28 + len {
             return Err(corrupt("trailing bytes after the checksum"));

@@ -2,18 +2,18 @@
 //! frame rate, features, contact layout) and the trained [`Model`] that generates motions.
 
 use super::bytes::{ModelError, Reader, Writer};
+use super::contact::{ContactLayout, FootChain, Rotation};
 use super::drift::keep_root_in_range;
 use super::footfix::fix_foot_skate;
-use super::contact::{ContactLayout, FootChain, Rotation};
 use super::model::Gan;
 use super::train::TrainData;
-use motif_motion::rotation::quat_to_6d;
+use burn::prelude::*;
+use glam::{Quat, Vec3};
 use motif_bvh::{Channel, Joint};
 use motif_motion::contacts::{floor_heights, standing};
 use motif_motion::features::{FeatureOptions, Features};
+use motif_motion::rotation::quat_to_6d;
 use motif_motion::{Motion, Skeleton};
-use burn::prelude::*;
-use glam::{Quat, Vec3};
 
 /// GANimator's working rate: clips above it are brought down to it before training.
 pub const WORKING_FPS: f64 = 30.0;
@@ -319,14 +319,21 @@ fn read_motion(r: &mut Reader) -> Result<Motion, ModelError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use motif_demo::fixtures::walk;
+    use crate::bytes::VERSION;
     use crate::contact::ContactLoss;
     use crate::nets::{read, upload};
-    use crate::bytes::VERSION;
     use crate::{Config, Preset, Trainer, pyramid};
+    use motif_demo::fixtures::walk;
 
     pub fn tiny_config() -> Config {
-        Config { hidden: vec![16, 16, 16], iterations: 30, coarsest_ratio: 0.3, growth: 1.6, learning_rate: 1e-3, ..Config::preset(Preset::Fast) }
+        Config {
+            hidden: vec![16, 16, 16],
+            iterations: 30,
+            coarsest_ratio: 0.3,
+            growth: 1.6,
+            learning_rate: 1e-3,
+            ..Config::preset(Preset::Fast)
+        }
     }
 
     fn trained(motion: &Motion, device: &Device) -> Model {
@@ -407,7 +414,7 @@ mod tests {
         let still = read(loss.loss(x.clone()))[0];
         let mut sliding = f.data.clone();
         for row in sliding.chunks_mut(channels) {
-            row[f.layout.root + 0] += 3.0;
+            row[f.layout.root] += 3.0;
         }
         let slid = upload(&pyramid::to_channel_major(&sliding, frames, channels), channels, frames, &device);
         assert!(read(loss.loss(slid))[0] > still + 0.5 * 3.0 / f.template.skeleton.height() * 0.5);
@@ -419,8 +426,12 @@ mod tests {
         let prepared = Prepared::new(&input, FeatureOptions::default()).unwrap();
         let layout = &prepared.features.layout;
         let feet = layout.feet.len();
-        let contacts: Vec<bool> =
-            prepared.features.data.chunks(layout.channels).flat_map(|row| (0..feet).map(move |n| row[layout.contacts + n] > 0.5)).collect();
+        let contacts: Vec<bool> = prepared
+            .features
+            .data
+            .chunks(layout.channels)
+            .flat_map(|row| (0..feet).map(move |n| row[layout.contacts + n] > 0.5))
+            .collect();
         assert!(contacts.iter().any(|&c| c) && contacts.iter().any(|&c| !c));
         // Drag the whole body forward: every planted foot now slides 0.7 units a frame.
         let mut sliding = input.clone();

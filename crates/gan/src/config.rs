@@ -90,25 +90,19 @@ pub struct Config {
 }
 
 impl Config {
-    /// Measured with `cargo bench --bench gan -- tune …` (flex, one thread, CPU seconds under
-    /// team load; metrics are means over 8 seeds with drift control and foot fix on, as shipped):
-    /// `balanced` (64-128-128, 100 iterations a level, one critic step, lr 5e-4) trains the CMU
-    /// walk in 25–33 s: at 2× coverage 100 %, global/local diversity 1.11/1.06, speed ratio 1.00;
-    /// the Rokoko dance in 48–56 s: 94.0 %, 1.09/1.01, speed ratio 1.01, root drift 1.05
-    /// (GANimator after 200 iterations: 99.9 % in 519 s, 86.2 % in 975 s). At lr 1e-4 the same
-    /// budget reconstructs the walk worse (RMSE 0.46 against 0.29, normalised units). One
-    /// training seed is one draw: with seed 1 the dance gave 89.5 %, diversity 1.66/1.57.
-    /// `quality` (128-256-256, 300 iterations, two critic steps, lr 2e-4) trains the walk in
-    /// 383 s: 100 %, 0.64/0.58, speed ratio 0.98; the dance in 644 s: 97.2 %, 0.77/0.71, speed
-    /// ratio 1.02, root drift 1.08. It covers more and copies more.
+    /// The measured defaults (`cargo bench --bench quality`; figures in the GAN issue's notes).
+    /// `balanced` keeps the most diversity. `quality` trains as GANimator does where it differs
+    /// (three critic steps on fresh fakes with a replay pool, z* drawn per channel, fresh coarser
+    /// samples, one scale for all rotations): about twice the time, more coverage, planted feet
+    /// and smoothness, less diversity.
     pub fn preset(preset: Preset) -> Config {
         let (hidden, iterations, critic_steps, learning_rate) = match preset {
             Preset::Fast => (vec![64, 128, 128], 50, 1, 5e-4),
             Preset::Balanced => (vec![64, 128, 128], 100, 1, 5e-4),
-            Preset::Quality => (vec![128, 256, 256], 300, 2, 2e-4),
+            Preset::Quality => (vec![64, 128, 128], 100, 3, 5e-4),
             Preset::Tiny => (vec![16, 16], 4, 1, 5e-4),
         };
-        Config {
+        let mut config = Config {
             hidden,
             iterations,
             critic_steps,
@@ -126,6 +120,14 @@ impl Config {
             scaling: Scaling::PerChannel,
             check_every: 10,
             seed: 0,
+        };
+        if preset == Preset::Quality {
+            config.fresh_fakes = true;
+            config.replay = 50;
+            config.pool = 0;
+            config.reconstruction_noise = ReconstructionNoise::PerChannel;
+            config.scaling = Scaling::SharedRotations;
         }
+        config
     }
 }

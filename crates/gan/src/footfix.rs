@@ -2,8 +2,8 @@
 //! position with a two-bone leg IK (hip, knee, ankle; [`motif_motion::ik`]), blending in and out
 //! with a smoothstep over a few frames. Runs on the host in milliseconds.
 
-use motif_motion::{Motion, ik};
 use glam::{Quat, Vec3};
+use motif_motion::{Motion, ik};
 
 /// Frames over which a plant blends in before and out after a contact run.
 pub const BLEND_FRAMES: usize = 5;
@@ -26,8 +26,8 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool]) {
         }
         let on: Vec<bool> = (0..frames).map(|t| contacts[t * feet.len() + f]).collect();
         let targets = plant_targets(&on, |t| world_pos[t * n + ankle]);
-        for t in 0..frames {
-            let Some((target, weight)) = targets[t] else { continue };
+        for (t, target) in targets.iter().enumerate() {
+            let Some((target, weight)) = *target else { continue };
             let at = |j: usize| t * n + j;
             let desired = world_pos[at(ankle)].lerp(target, weight);
             let (hip_local, knee_local) = two_bone_ik(
@@ -37,9 +37,8 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool]) {
                 desired,
             );
             // Keep the foot's world orientation: its local rotation absorbs the leg's change.
-            let knee_world = motion.skeleton.joints[hip].parent.map(|p| world_rot[at(p)]).unwrap_or(Quat::IDENTITY)
-                * hip_local
-                * knee_local;
+            let knee_world =
+                motion.skeleton.joints[hip].parent.map(|p| world_rot[at(p)]).unwrap_or(Quat::IDENTITY) * hip_local * knee_local;
             motion.rotations[at(hip)] = hip_local;
             motion.rotations[at(knee)] = knee_local;
             motion.rotations[at(ankle)] = (knee_world.inverse() * world_rot[at(ankle)]).normalize();
@@ -62,7 +61,8 @@ fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<(V
             t += 1;
         }
         let mean = (start..t).map(&position).sum::<Vec3>() / (t - start) as f32;
-        for (i, slot) in out.iter_mut().enumerate().take((t + BLEND_FRAMES).min(frames)).skip(start.saturating_sub(BLEND_FRAMES)) {
+        for (i, slot) in out.iter_mut().enumerate().take((t + BLEND_FRAMES).min(frames)).skip(start.saturating_sub(BLEND_FRAMES))
+        {
             let distance = if i < start { start - i } else { (i + 1).saturating_sub(t) };
             let w = smoothstep(1.0 - distance as f32 / (BLEND_FRAMES + 1) as f32);
             // Where two runs' blends overlap, the stronger plant wins.
@@ -97,10 +97,7 @@ fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], hip_parent: Quat, target: Vec3)
     let leg = ik::two_bone(h, target, [l1, l2], hinge.cross(target - h));
     let hip_world = ik::aim(thigh, across(thigh), (leg.mid - h).normalize(), leg.hinge) * world[0];
     let knee_world = ik::aim(shin, across(shin), (leg.end - leg.mid).normalize(), leg.hinge) * world[1];
-    (
-        (hip_parent.inverse() * hip_world).normalize(),
-        (hip_world.inverse() * knee_world).normalize(),
-    )
+    ((hip_parent.inverse() * hip_world).normalize(), (hip_world.inverse() * knee_world).normalize())
 }
 
 #[cfg(test)]
@@ -117,7 +114,9 @@ mod tests {
         let mut drifts = Vec::new();
         for (k, &foot) in feet.iter().enumerate() {
             let knee = motion.skeleton.parent(foot);
-            if knee.is_some_and(|knee| feet.contains(&knee) || motion.skeleton.parent(knee).is_some_and(|hip| feet.contains(&hip))) {
+            if knee
+                .is_some_and(|knee| feet.contains(&knee) || motion.skeleton.parent(knee).is_some_and(|hip| feet.contains(&hip)))
+            {
                 continue;
             }
             let mut t = 0;

@@ -63,7 +63,9 @@ impl Gan {
         for level in start + 1..trained {
             let prev = Upsampler::new(targets[level - 1], targets[level], device).apply(x);
             let noise = match fine.as_deref_mut() {
-                Some(rng) => upload(&scaled(&rng.noise_map(c, targets[level]), self.amplitudes[level]), c, targets[level], device),
+                Some(rng) => {
+                    upload(&scaled(&rng.noise_map(c, targets[level]), self.amplitudes[level]), c, targets[level], device)
+                }
                 None => Tensor::zeros(prev.dims(), device),
             };
             x = residual(&self.generator(level, device), noise, Some(prev));

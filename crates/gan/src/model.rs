@@ -135,7 +135,16 @@ impl Gan {
         {
             return Err(bad("sizes do not agree with each other".into()));
         }
-        let mut gan = Gan { channels, hidden, lengths, amplitudes, norm: Normalisation { mean, std }, original, z_star, generators: vec![] };
+        let mut gan = Gan {
+            channels,
+            hidden,
+            lengths,
+            amplitudes,
+            norm: Normalisation { mean, std },
+            original,
+            z_star,
+            generators: vec![],
+        };
         let widths = gan.generator_widths();
         for level in 0..levels {
             let mut layers = Vec::with_capacity(widths.len() - 1);

@@ -22,8 +22,7 @@ pub fn level_lengths(frames: usize, coarsest_ratio: f32, growth: f32) -> Vec<usi
 /// The same pyramid scaled to an output of `target` frames (the last level is exactly `target`).
 pub fn target_lengths(lengths: &[usize], target: usize) -> Vec<usize> {
     let finest = *lengths.last().unwrap() as f64;
-    let mut out: Vec<usize> =
-        lengths.iter().map(|&l| ((l as f64 * target as f64 / finest).round() as usize).max(2)).collect();
+    let mut out: Vec<usize> = lengths.iter().map(|&l| ((l as f64 * target as f64 / finest).round() as usize).max(2)).collect();
     *out.last_mut().unwrap() = target;
     out
 }

@@ -1,6 +1,5 @@
 //! Level-by-level training, advanced in bounded chunks so a UI can yield, show progress and cancel.
 
-use web_time::Instant;
 use super::config::{Config, ReconstructionNoise, Scaling};
 use super::contact::{ContactLayout, ContactLoss};
 use super::losses;
@@ -12,6 +11,7 @@ use super::rng::{Draws, Rng, stream};
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use std::fmt;
+use web_time::Instant;
 
 /// One clip's per-frame feature vectors, `frames × channels`, and what the contact loss needs.
 pub struct TrainData {
@@ -354,7 +354,14 @@ impl Trainer {
 
     /// One iteration: `critic_steps` critic updates, then one generator update with the
     /// adversarial, reconstruction and contact losses. Returns the losses on the device.
-    fn iterate(run: &mut LevelRun, config: &Config, inputs: Inputs, contact: &Option<ContactLoss>, device: &Device, rng: &mut Rng) -> Tensor<1> {
+    fn iterate(
+        run: &mut LevelRun,
+        config: &Config,
+        inputs: Inputs,
+        contact: &Option<ContactLoss>,
+        device: &Device,
+        rng: &mut Rng,
+    ) -> Tensor<1> {
         let fake = inputs.fake(&run.g, run.level, rng, device);
         let mut critic_loss = Tensor::zeros([1], device);
         for step in 0..config.critic_steps {
@@ -403,7 +410,12 @@ impl Trainer {
         let values = read_async(sum).await.map_err(TrainError::Device)?;
         let healthy = values.iter().all(|v| v.is_finite() && v.abs() < LOSS_LIMIT * n);
         if healthy {
-            self.losses = Losses { critic: values[0] / n, adversarial: values[1] / n, reconstruction: values[2] / n, contact: values[3] / n };
+            self.losses = Losses {
+                critic: values[0] / n,
+                adversarial: values[1] / n,
+                reconstruction: values[2] / n,
+                contact: values[3] / n,
+            };
             run.good = Snapshot {
                 g: run.g.clone(),
                 d: run.d.clone(),
@@ -597,7 +609,14 @@ mod tests {
     }
 
     pub fn tiny_config() -> Config {
-        Config { hidden: vec![24, 24, 24], iterations: 120, coarsest_ratio: 0.3, growth: 1.6, learning_rate: 2e-3, ..Config::preset(Preset::Fast) }
+        Config {
+            hidden: vec![24, 24, 24],
+            iterations: 120,
+            coarsest_ratio: 0.3,
+            growth: 1.6,
+            learning_rate: 2e-3,
+            ..Config::preset(Preset::Fast)
+        }
     }
 
     fn rmse(a: &[f32], b: &[f32]) -> f32 {

@@ -84,10 +84,10 @@ impl Motion {
 
 #[cfg(test)]
 mod tests {
-    use motif_bvh::Channel::*;
-    use crate::skeleton::tests::{joint, skeleton};
     use crate::Motion;
+    use crate::skeleton::tests::{joint, skeleton};
     use glam::{Quat, Vec3};
+    use motif_bvh::Channel::*;
 
     #[test]
     fn chain_positions() {

@@ -17,7 +17,7 @@ pub fn duration(frames: usize, frame_time: f64) -> f64 {
 /// one frame) to 8×. Empty when the input has no frames.
 pub fn allowed(input: usize) -> RangeInclusive<usize> {
     if input == 0 {
-        return 1..=0;
+        return RangeInclusive::new(1, 0); // empty: a clip without frames has no length to resize to
     }
     input.div_ceil(4)..=input.saturating_mul(MAX_RATIO as usize)
 }
@@ -158,7 +158,10 @@ mod tests {
 
     #[test]
     fn seconds_outside_the_range_are_named_in_seconds_and_frames() {
-        assert_eq!(frames(Unit::Seconds, 1.0, 200), Err("1 s (31 frames) is outside 0.25×–8× of the input's 200 (50–1600 frames)".into()));
+        assert_eq!(
+            frames(Unit::Seconds, 1.0, 200),
+            Err("1 s (31 frames) is outside 0.25×–8× of the input's 200 (50–1600 frames)".into())
+        );
     }
 
     #[test]

@@ -5,25 +5,25 @@
 //! `features` builds the per-frame vectors the engines learn from, and back; `contacts` finds
 //! feet and their ground contacts; `resample` changes the frame rate or length.
 
-mod convert;
 pub mod contacts;
+mod convert;
 pub mod features;
 mod fk;
 pub mod ik;
 pub mod length;
-pub mod resample;
+#[cfg(test)]
+mod real_files;
 mod reference_pose;
+pub mod resample;
 pub mod rng;
 pub mod rotation;
 mod skeleton;
 mod subset;
-#[cfg(test)]
-mod real_files;
 
 pub use fk::forward_kinematics;
 
-use motif_bvh::Joint;
 use glam::{Quat, Vec3};
+use motif_bvh::Joint;
 
 /// Joints in parent-before-child order, with everything needed to write them back to BVH.
 #[derive(Clone, Debug, PartialEq)]

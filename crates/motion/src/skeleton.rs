@@ -102,8 +102,7 @@ impl Skeleton {
         let children = self.children();
         for index in (0..self.len()).rev() {
             let joint = &self.joints[index];
-            let mut branches: Vec<f32> =
-                children[index].iter().map(|&c| down[c] + self.joints[c].offset.length()).collect();
+            let mut branches: Vec<f32> = children[index].iter().map(|&c| down[c] + self.joints[c].offset.length()).collect();
             branches.extend(joint.end_site.map(|end| end.length()));
             branches.sort_by(|a, b| b.total_cmp(a));
             down[index] = branches.first().copied().unwrap_or(0.0);

@@ -93,7 +93,11 @@ mod tests {
             first_channel: first,
             end_site: None,
         };
-        let joints = vec![joint("Root", None, [0.0, 0.0, 0.0], 0), joint("Mid", Some(0), [0.0, 1.0, 0.0], 3), joint("Tip", Some(1), [0.0, 1.0, 0.0], 6)];
+        let joints = vec![
+            joint("Root", None, [0.0, 0.0, 0.0], 0),
+            joint("Mid", Some(0), [0.0, 1.0, 0.0], 3),
+            joint("Tip", Some(1), [0.0, 1.0, 0.0], 6),
+        ];
         let skeleton = Skeleton { joints };
         let mut rotations = vec![];
         let mut translations = vec![];

@@ -26,8 +26,8 @@ pub fn plan(m: &Scheduled, feet: &mut [FootPlan; 2]) {
     for j in 0..6 {
         let x = if j % 2 == 0 { 24.0 } else { STANCE_X };
         let takeoff = TAKEOFF + j as f32;
-        for foot in 0..2 {
-            m.step(feet, foot, takeoff, takeoff + 0.5, m.plant(SIDE[foot] * x, 0.0), style);
+        for (foot, side) in SIDE.iter().enumerate() {
+            m.step(feet, foot, takeoff, takeoff + 0.5, m.plant(side * x, 0.0), style);
         }
     }
 }

@@ -31,7 +31,7 @@ pub fn pose(m: &Scheduled, u: f32) -> Pose {
     // Lean back into each kick; the arm opposite the kicking leg swings forward.
     let k = ((u - 0.2) / 2.0).floor().clamp(0.0, 3.0);
     let lean = hump(((u - 0.2 - 2.0 * k) / 1.6).clamp(0.0, 1.0));
-    let kicking = if k as usize % 2 == 0 { lead(d) } else { 1 - lead(d) };
+    let kicking = if (k as usize).is_multiple_of(2) { lead(d) } else { 1 - lead(d) };
     pose.pelvis.y = -2.0 * lean;
     pose.hips.x = -0.12 * a * lean;
     pose.spine.x = -0.06 * lean;

@@ -10,11 +10,11 @@ mod step_touch;
 mod sway_clap;
 pub mod turn;
 
+use crate::STANCE_X;
 use crate::pose::Pose;
 use crate::schedule::Scheduled;
 use crate::skeleton::SIDE;
 use crate::steps::{FootPlan, Style};
-use crate::STANCE_X;
 
 /// The moves, each recognisable on its own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
