@@ -36,18 +36,18 @@ pub struct Status {
     pub done: bool,
 }
 
-pub struct Training {
+pub struct TrainingRun {
     trainer: Trainer,
     clip: gan::clip::Prepared,
     last_losses: gan::Losses,
 }
 
-impl Training {
-    pub fn start(motion: &Motion, preset: &str, device: &Device) -> Result<Training, String> {
+impl TrainingRun {
+    pub fn start(motion: &Motion, preset: &str, device: &Device) -> Result<TrainingRun, String> {
         let config = config(preset)?;
         let clip = gan::clip::Prepared::new(motion, FeatureOptions::default())?;
         let trainer = Trainer::new(clip.train_data(), config, device).map_err(|e| e.to_string())?;
-        Ok(Training { trainer, clip, last_losses: gan::Losses::default() })
+        Ok(TrainingRun { trainer, clip, last_losses: gan::Losses::default() })
     }
 
     /// One iteration: the smallest unit of work the trainer has.
@@ -77,20 +77,20 @@ impl Training {
     }
 
     /// The same training on another device: trained levels carry over, the current one restarts.
-    pub fn continue_on(self, device: &Device) -> Training {
-        Training { trainer: self.trainer.continue_on(device), ..self }
+    pub fn continue_on(self, device: &Device) -> TrainingRun {
+        TrainingRun { trainer: self.trainer.continue_on(device), ..self }
     }
 
     /// The model from the levels trained so far (all of them when training ran to the end).
-    pub fn finish(self) -> Result<Model, String> {
+    pub fn finish(self) -> Result<TrainedModel, String> {
         let gan = self.trainer.finish().map_err(|e| e.to_string())?;
-        Ok(Model(self.clip.into_model(gan)))
+        Ok(TrainedModel(self.clip.into_model(gan)))
     }
 }
 
-pub struct Model(gan::clip::Model);
+pub struct TrainedModel(gan::clip::Model);
 
-impl Model {
+impl TrainedModel {
     /// Trained levels: the structure slider goes from 0 to one less.
     pub fn levels(&self) -> usize {
         self.0.gan.generators.len()
@@ -105,7 +105,7 @@ impl Model {
         self.0.to_bytes()
     }
 
-    pub fn from_bytes(bytes: &[u8]) -> Result<Model, String> {
-        gan::clip::Model::from_bytes(bytes).map(Model).map_err(|e| e.to_string())
+    pub fn from_bytes(bytes: &[u8]) -> Result<TrainedModel, String> {
+        gan::clip::Model::from_bytes(bytes).map(TrainedModel).map_err(|e| e.to_string())
     }
 }

@@ -3,7 +3,7 @@
 
 use super::compute::Compute;
 use super::dom;
-use super::engine::{Model, Status, Training};
+use super::engine::{Status, TrainedModel, TrainingRun};
 use motif_gan::TrainError;
 use motif_motion::Motion;
 use std::cell::Cell;
@@ -23,7 +23,7 @@ pub enum Event {
 
 /// Training ended: finished or cancelled.
 pub struct Finished {
-    pub model: Model,
+    pub model: TrainedModel,
     pub note: String,
 }
 
@@ -37,7 +37,7 @@ pub async fn run(
     report: impl Fn(Event),
 ) -> Result<Finished, String> {
     let mut compute = compute.clone();
-    let mut training = Training::start(motion, preset, &compute.device)?;
+    let mut training = TrainingRun::start(motion, preset, &compute.device)?;
     let mut slice_start = dom::now_ms();
     let mut last_report = f64::MIN;
     let mut moved = None;

@@ -158,8 +158,13 @@ pub struct Viewer {
     /// What the last drawn frame depended on: an unchanged scene is not drawn again.
     drawn: Option<Signature>,
     /// Called after every drawn frame, for the transport readout.
-    pub on_frame: Option<Box<dyn Fn(&Player, &Track)>>,
+    pub on_frame: Option<FrameHook>,
 }
+
+/// Called with the player and the first track after each drawn frame.
+pub type FrameHook = Box<dyn Fn(&Player, &Track)>;
+/// A canvas rectangle (x, y, width, height) and the tracks drawn in it.
+type Viewport = ((f64, f64, f64, f64), Vec<usize>);
 
 impl Viewer {
     pub fn new(canvas: HtmlCanvasElement) -> Result<Viewer, String> {
@@ -204,10 +209,6 @@ impl Viewer {
         self.player.time = self.player.time.min(self.play_time());
     }
 
-    pub fn tracks(&self) -> &[Track] {
-        &self.tracks
-    }
-
     pub fn reframe(&mut self) {
         let Some((lo, hi)) = self.tracks.iter().map(Track::bounds).reduce(|(a, b), (c, d)| (a.min(c), b.max(d))) else {
             return;
@@ -219,11 +220,6 @@ impl Viewer {
     /// The longest track's play time in seconds.
     pub fn play_time(&self) -> f64 {
         self.tracks.iter().map(Track::play_time).fold(0.0, f64::max)
-    }
-
-    /// Seconds per frame of the first track (the step for ←/→).
-    pub fn frame_time(&self) -> f64 {
-        self.tracks.first().map(|t| t.frame_time).unwrap_or(1.0 / 30.0)
     }
 
     pub fn toggle_play(&mut self) {
@@ -320,7 +316,7 @@ impl Viewer {
     }
 
     /// Viewport rectangles in canvas pixels, and the tracks each one shows.
-    fn viewports(&self, width: f64, height: f64) -> Vec<((f64, f64, f64, f64), Vec<usize>)> {
+    fn viewports(&self, width: f64, height: f64) -> Vec<Viewport> {
         let n = self.tracks.len();
         if self.layout == Layout::Overlay || n <= 1 {
             return vec![((0.0, 0.0, width, height), (0..n).collect())];

@@ -4,7 +4,7 @@
 //! must not run on the page's main thread.
 
 use super::compute::{self, Compute};
-use super::engine::Model;
+use super::engine::TrainedModel;
 use super::protocol::{Reply, Request};
 use super::{compare, dom, train};
 use motif_bvh as bvh;
@@ -19,7 +19,7 @@ use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 #[derive(Default)]
 struct State {
     compute: Option<Compute>,
-    model: Option<Rc<Model>>,
+    model: Option<Rc<TrainedModel>>,
     cancel: Rc<Cell<bool>>,
 }
 
@@ -123,7 +123,7 @@ fn handle(state: &Shared, request: Request) {
                 Err(error) => fail(error),
             }
         }
-        Request::LoadModel { bytes, name } => match Model::from_bytes(&bytes) {
+        Request::LoadModel { bytes, name } => match TrainedModel::from_bytes(&bytes) {
             Ok(model) => {
                 post(Reply::Trained { levels: model.levels(), note: format!("loaded from {name}") });
                 state.borrow_mut().model = Some(Rc::new(model));
