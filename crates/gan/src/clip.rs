@@ -176,13 +176,15 @@ impl Default for GenerateOptions {
 impl Model {
     /// A new motion of exactly `frames` frames at the input's frame rate, on the input skeleton.
     pub async fn generate_async(&self, device: &Device, frames: usize, options: &GenerateOptions) -> Result<Motion, String> {
-        if !motif_motion::length::allowed(self.input_frames()).contains(&frames) {
+        // Checked at the working rate: the clip's length at the input rate is only known to within
+        // the rounding of the rate change, and 8× of it must not be refused for that.
+        let work = self.working_frames(frames).max(2);
+        if !motif_motion::length::allowed(self.gan.frames()).contains(&work) {
             return Err(format!(
                 "{frames} frames is outside 0.25×–8× of the clip ({} frames at the input rate)",
                 self.input_frames()
             ));
         }
-        let work = self.working_frames(frames).max(2);
         let layout = &self.features.layout;
         let c = layout.channels;
         let mut data = self.gan.generate_features(device, work, options.seed, options.keep_structure).await?;
@@ -344,6 +346,19 @@ mod tests {
             pollster::block_on(trainer.step(20)).unwrap();
         }
         prepared.into_model(trainer.finish().unwrap())
+    }
+
+    #[test]
+    fn a_fast_clip_generates_exactly_eight_and_a_quarter_times_its_length() {
+        // 63 frames at 120 fps train as 16 at 30 fps, which stand for 61 input frames: the range
+        // must still take 8× and 0.25× of the 63 the user has.
+        let device = Device::flex();
+        let mut input = walk(63);
+        input.frame_time = 1.0 / 120.0;
+        let model = trained(&input, &device);
+        for frames in [8 * 63, 63_usize.div_ceil(4)] {
+            assert_eq!(model.generate(&device, frames, &GenerateOptions::default()).unwrap().frames(), frames);
+        }
     }
 
     #[test]
