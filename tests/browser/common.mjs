@@ -15,6 +15,11 @@ mkdirSync(ARTIFACTS, { recursive: true });
 /** The short real clip every training spec uses (75 frames, 24 joints, mixed Euler orders). */
 export const CLIP = 'pybvh_bvh_example_mixed_orders.bvh';
 export const haveShared = existsSync(join(SHARED_BVH, CLIP));
+// As in the Rust suite (crates/testdata): under CI an absent shared clip fails the run, not skips.
+const required = (v) => v !== undefined && v !== '' && v !== '0' && v !== 'false';
+if (!haveShared && (required(process.env.CI) || required(process.env.MOTIF_REQUIRE_SHARED))) {
+  throw new Error(`${join(SHARED_BVH, CLIP)} is absent, and CI=true or MOTIF_REQUIRE_SHARED=1 requires it`);
+}
 
 /** Training specs allow this long for the tiny test preset on SwiftShader or wasm CPU. */
 export const TRAIN_TIMEOUT = 240_000;
