@@ -4,6 +4,8 @@
 //! `cargo bench --bench gan [-- quick]`: `quick` stops after the flex iteration rates. flex runs
 //! single-threaded; times are wall clock, trainings also report CPU seconds (fair under load).
 
+mod common;
+
 use burn::prelude::Device;
 use motif_gan::footfix::fix_foot_skate;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
@@ -34,11 +36,11 @@ fn per_level(prepared: &Prepared, preset: Preset, device: &Device, n: usize) -> 
 /// The trained model, wall seconds and CPU seconds.
 fn full_training(prepared: &Prepared, config: Config, device: &Device) -> (Model, f64, f64) {
     let mut trainer = Trainer::new(prepared.train_data(), config, device).unwrap();
-    let (start, cpu) = (Instant::now(), cpu_seconds());
+    let (start, cpu) = (Instant::now(), common::cpu_seconds("/proc/self/stat"));
     while !trainer.is_done() {
         pollster::block_on(trainer.step(50)).unwrap();
     }
-    let (wall, cpu) = (start.elapsed().as_secs_f64(), cpu_seconds() - cpu);
+    let (wall, cpu) = (start.elapsed().as_secs_f64(), common::cpu_seconds("/proc/self/stat") - cpu);
     (prepared.clone().into_model(trainer.finish().unwrap()), wall, cpu)
 }
 
@@ -46,14 +48,6 @@ fn reconstruction_rmse(model: &Model, device: &Device) -> f32 {
     let rec = pollster::block_on(model.gan.reconstruct_features(device)).unwrap();
     let (a, b) = (model.gan.norm.apply(&rec), model.gan.norm.apply(&model.features.data));
     (a.iter().zip(&b).map(|(x, y)| (x - y).powi(2)).sum::<f32>() / a.len() as f32).sqrt()
-}
-
-/// CPU seconds used by this process (fair under the shared machine's load; Linux only).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();
-    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
-    (ticks(11) + ticks(12)) / 100.0
 }
 
 /// Means over `seeds` samples at 2× and at 0.5× of coverage, diversities, foot skating, speed

@@ -13,6 +13,8 @@
 //! [preset=balanced] [save=DIR] [key=value ...]`, `save` keeps each trained model; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128).
 
+mod common;
+
 use burn::prelude::Device;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, Scaling, Trainer};
 use motif_metrics::{Metrics, evaluate, inter_sample_diversity};
@@ -79,7 +81,7 @@ fn patch(m: &Metrics) -> [f64; 3] {
 fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::PathBuf>) -> Run {
     let device = Device::flex();
     let prepared = Prepared::new(original, FeatureOptions::default()).unwrap();
-    let (start, cpu) = (Instant::now(), thread_cpu_seconds());
+    let (start, cpu) = (Instant::now(), common::cpu_seconds("/proc/thread-self/stat"));
     let mut trainer = Trainer::new(prepared.train_data(), config, &device).unwrap();
     while !trainer.is_done() {
         pollster::block_on(trainer.step(50)).unwrap();
@@ -88,7 +90,7 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
     if let Some(path) = save {
         std::fs::write(&path, model.to_bytes()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
-    let (train_s, train_cpu_s) = (start.elapsed().as_secs_f64(), thread_cpu_seconds() - cpu);
+    let (train_s, train_cpu_s) = (start.elapsed().as_secs_f64(), common::cpu_seconds("/proc/thread-self/stat") - cpu);
     let rec = pollster::block_on(model.reconstruct_async(&device)).unwrap();
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
     let draw = |frames: usize, shipped: bool| -> Vec<Motion> {
@@ -108,14 +110,6 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
         short: summary(original, &short),
         inter: inter_sample_diversity(&long).unwrap_or(f64::NAN),
     }
-}
-
-/// CPU seconds used by the calling thread (Linux; 0 elsewhere).
-fn thread_cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();
-    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
-    (ticks(11) + ticks(12)) / 100.0
 }
 
 fn configure(config: &mut Config, key: &str, value: &str) {
