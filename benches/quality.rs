@@ -10,7 +10,7 @@
 //! Means ± standard deviation over training seeds.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [preset=balanced] [save=DIR] [key=value ...]`, `save` keeps each trained model; keys as in `Config` (critic, fresh, replay, pool, znoise=
+//! [engine=gan|match] [preset=balanced] [save=DIR] [key=value ...]`, `save` keeps each trained model; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128).
 
 mod common;
@@ -38,44 +38,75 @@ struct Run {
     train_s: f64,
     /// CPU seconds of the training thread: fair when jobs share the machine.
     train_cpu_s: f64,
-    floor: [f64; 3],
-    long: [f64; 7],
-    long_raw: [f64; 3],
-    short: [f64; 7],
+    floor: Scores,
+    long: Scores,
+    /// 2× without drift control and foot fix.
+    long_raw: Scores,
+    short: Scores,
     inter: f64,
 }
 
-/// Means of coverage, global and local diversity, foot skate / original's, jitter / original's,
-/// speed ratio and root drift.
-fn summary(original: &Motion, results: &[Motion]) -> [f64; 7] {
+/// Means over samples; foot skate and jitter as multiples of the original's.
+#[derive(Clone, Copy, Debug, Default)]
+struct Scores {
+    coverage: f64,
+    global: f64,
+    local: f64,
+    order: f64,
+    ends: f64,
+    skate: f64,
+    jitter: f64,
+    speed: f64,
+    drift: f64,
+}
+
+fn summary(original: &Motion, results: &[Motion]) -> Scores {
     let reference = evaluate(original, original);
-    let mut sums = [0.0; 7];
+    let n = results.len() as f64;
+    let mut s = Scores::default();
     for result in results {
-        let m = evaluate(original, result);
+        let m: Metrics = evaluate(original, result);
         let p = m.patch;
-        let values = [
-            p.coverage.unwrap_or(f64::NAN),
-            p.global_diversity.unwrap_or(f64::NAN),
-            p.local_diversity.unwrap_or(f64::NAN),
-            ratio(m.foot_skating, reference.foot_skating),
-            ratio(m.jitter, reference.jitter),
-            m.speed_ratio,
-            m.root_drift,
-        ];
-        for (s, v) in sums.iter_mut().zip(values) {
-            *s += v / results.len() as f64;
-        }
+        let value = |v: Option<f64>| v.unwrap_or(f64::NAN) / n;
+        s.coverage += value(p.coverage);
+        s.global += value(p.global_diversity);
+        s.local += value(p.local_diversity);
+        s.order += value(p.order);
+        s.ends += value(p.ends);
+        s.skate += ratio(m.foot_skating, reference.foot_skating) / n;
+        s.jitter += ratio(m.jitter, reference.jitter) / n;
+        s.speed += m.speed_ratio / n;
+        s.drift += m.root_drift / n;
     }
-    sums
+    s
 }
 
 fn ratio(a: f64, b: f64) -> f64 {
     if b > 1e-9 { a / b } else { f64::NAN }
 }
 
-fn patch(m: &Metrics) -> [f64; 3] {
-    let p = m.patch;
-    [p.coverage, p.global_diversity, p.local_diversity].map(|v| v.unwrap_or(f64::NAN))
+/// What makes the samples: the GAN trained with a config, or training-free motion matching
+/// (GenMM-style; its "reconstruction" is the clip itself, so its floor is 0).
+#[derive(Clone, Copy, PartialEq)]
+enum Engine {
+    Gan,
+    Matching,
+}
+
+fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
+    let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
+    let draw = |frames: usize| -> Vec<Motion> {
+        (0..samples).map(|k| motif_methods::motion_matching(original, frames, seed * samples + k)).collect()
+    };
+    let long = draw(frames(2.0));
+    Run {
+        floor: summary(original, std::slice::from_ref(original)),
+        long: summary(original, &long),
+        long_raw: summary(original, &long),
+        short: summary(original, &draw(frames(0.5))),
+        inter: inter_sample_diversity(&long).unwrap_or(f64::NAN),
+        ..Run::default()
+    }
 }
 
 fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::PathBuf>) -> Run {
@@ -98,16 +129,13 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
         (0..samples).map(|seed| model.generate(&device, frames, &options(seed)).unwrap()).collect()
     };
     let long = draw(frames(2.0), true);
-    let long_raw = draw(frames(2.0), false);
-    let short = draw(frames(0.5), true);
-    let raw = summary(original, &long_raw);
     Run {
         train_s,
         train_cpu_s,
-        floor: patch(&evaluate(original, &rec)),
+        floor: summary(original, std::slice::from_ref(&rec)),
         long: summary(original, &long),
-        long_raw: [raw[1], raw[2], raw[3]],
-        short: summary(original, &short),
+        long_raw: summary(original, &draw(frames(2.0), false)),
+        short: summary(original, &draw(frames(0.5), true)),
         inter: inter_sample_diversity(&long).unwrap_or(f64::NAN),
     }
 }
@@ -156,7 +184,7 @@ fn mean_sd(values: impl Iterator<Item = f64>) -> String {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut clips, mut seeds, mut samples, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 4u64, 2usize);
-    let mut save = None;
+    let (mut save, mut engine) = (None, Engine::Gan);
     let mut config = Config::preset(Preset::Balanced);
     for arg in &args {
         let (key, value) = arg.split_once('=').unwrap_or_else(|| panic!("{arg}: expected key=value"));
@@ -166,10 +194,20 @@ fn main() {
             "samples" => samples = value.parse().unwrap(),
             "jobs" => jobs = value.parse().unwrap(),
             "save" => save = Some(std::path::PathBuf::from(value)),
+            "engine" => {
+                engine = match value {
+                    "gan" => Engine::Gan,
+                    "match" => Engine::Matching,
+                    _ => panic!("engine=gan|match"),
+                }
+            }
             _ => configure(&mut config, key, value),
         }
     }
-    println!("config: {config:?}");
+    match engine {
+        Engine::Gan => println!("config: {config:?}"),
+        Engine::Matching => println!("engine: motion matching"),
+    }
     let mut loaded = vec![];
     for name in &clips {
         let file = CLIPS.iter().find(|(short, _)| short == name).map_or(*name, |(_, file)| file);
@@ -186,11 +224,14 @@ fn main() {
                 while let Some(&(clip, seed)) = work.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let (name, motion) = &loaded[clip];
                     let path = save.as_ref().map(|dir| dir.join(format!("{name}-{seed}.model")));
-                    let r = run(motion, Config { seed, ..config.clone() }, samples, path);
+                    let r = match engine {
+                        Engine::Gan => run(motion, Config { seed, ..config.clone() }, samples, path),
+                        Engine::Matching => run_matching(motion, seed, samples),
+                    };
                     println!(
-                        "{name} seed {seed}: {:.1} s ({:.1} s CPU); floor {:.2}/{:.2}; 2x cov {:.1}% div {:.2}/{:.2} inter {:.2} skate {:.2} jitter {:.2} speed {:.2} drift {:.2} (raw div {:.2} skate {:.2}); 0.5x cov {:.1}% div {:.2}/{:.2} speed {:.2}",
-                        r.train_s, r.train_cpu_s, r.floor[1], r.floor[2], r.long[0] * 100.0, r.long[1], r.long[2], r.inter, r.long[3], r.long[4], r.long[5], r.long[6],
-                        r.long_raw[0], r.long_raw[2], r.short[0] * 100.0, r.short[1], r.short[2], r.short[5]
+                        "{name} seed {seed}: {:.1} s ({:.1} s CPU); floor {:.2}/{:.2}; 2x cov {:.1}% div {:.2}/{:.2} order {:.2} ends {:.2} inter {:.2} skate {:.2} jitter {:.2} speed {:.2} drift {:.2} (raw div {:.2} order {:.2} skate {:.2}); 0.5x cov {:.1}% div {:.2}/{:.2} order {:.2} speed {:.2}",
+                        r.train_s, r.train_cpu_s, r.floor.global, r.floor.local, r.long.coverage * 100.0, r.long.global, r.long.local, r.long.order, r.long.ends, r.inter, r.long.skate, r.long.jitter, r.long.speed, r.long.drift,
+                        r.long_raw.global, r.long_raw.order, r.long_raw.skate, r.short.coverage * 100.0, r.short.global, r.short.local, r.short.order, r.short.speed
                     );
                     results.lock().unwrap().push((clip, r));
                 }
@@ -198,32 +239,33 @@ fn main() {
         }
     });
     let results = results.into_inner().unwrap();
-    println!(
-        "\n| clip | training CPU s | floor global / local | 2× coverage | 2× global div. | 2× local div. | inter-sample | skate ×orig | jitter ×orig | speed | drift | 2× raw global div. | raw skate ×orig | 0.5× coverage | 0.5× global div. | 0.5× speed |"
-    );
-    println!("|---|{}", "---:|".repeat(15));
+    type Column = (&'static str, fn(&Run) -> f64);
+    let columns: [Column; 19] = [
+        ("training CPU s", |r| r.train_cpu_s),
+        ("floor global div.", |r| r.floor.global),
+        ("floor local div.", |r| r.floor.local),
+        ("2× coverage %", |r| r.long.coverage * 100.0),
+        ("2× global div.", |r| r.long.global),
+        ("2× local div.", |r| r.long.local),
+        ("2× order kept", |r| r.long.order),
+        ("2× ends copied", |r| r.long.ends),
+        ("inter-sample", |r| r.inter),
+        ("skate ×orig", |r| r.long.skate),
+        ("jitter ×orig", |r| r.long.jitter),
+        ("speed", |r| r.long.speed),
+        ("drift", |r| r.long.drift),
+        ("2× raw global div.", |r| r.long_raw.global),
+        ("raw skate ×orig", |r| r.long_raw.skate),
+        ("0.5× coverage %", |r| r.short.coverage * 100.0),
+        ("0.5× global div.", |r| r.short.global),
+        ("0.5× order kept", |r| r.short.order),
+        ("0.5× speed", |r| r.short.speed),
+    ];
+    println!("\n| clip | {} |", columns.map(|c| c.0).join(" | "));
+    println!("|---|{}", "---:|".repeat(columns.len()));
     for (c, (name, _)) in loaded.iter().enumerate() {
         let runs: Vec<&Run> = results.iter().filter(|(k, _)| *k == c).map(|(_, r)| r).collect();
-        let col = |f: &dyn Fn(&Run) -> f64| mean_sd(runs.iter().map(|r| f(r)));
-        println!(
-            "| {name} ({} seeds) | {} | {} / {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            runs.len(),
-            col(&|r| r.train_cpu_s),
-            col(&|r| r.floor[1]),
-            col(&|r| r.floor[2]),
-            col(&|r| r.long[0] * 100.0),
-            col(&|r| r.long[1]),
-            col(&|r| r.long[2]),
-            col(&|r| r.inter),
-            col(&|r| r.long[3]),
-            col(&|r| r.long[4]),
-            col(&|r| r.long[5]),
-            col(&|r| r.long[6]),
-            col(&|r| r.long_raw[0]),
-            col(&|r| r.long_raw[2]),
-            col(&|r| r.short[0] * 100.0),
-            col(&|r| r.short[1]),
-            col(&|r| r.short[5]),
-        );
+        let cells = columns.map(|(_, f)| mean_sd(runs.iter().map(|r| f(r))));
+        println!("| {name} ({} seeds) | {} |", runs.len(), cells.join(" | "));
     }
 }

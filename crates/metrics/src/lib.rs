@@ -36,6 +36,9 @@ pub struct Metrics {
     pub root_drift: f64,
 }
 
+/// How many columns a metrics table has.
+pub const COLUMN_COUNT: usize = 9;
+
 /// One column of a metrics table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Column {
@@ -48,7 +51,7 @@ pub struct Column {
 }
 
 impl Metrics {
-    pub const COLUMNS: [Column; 7] = [
+    pub const COLUMNS: [Column; COLUMN_COUNT] = [
         Column {
             name: "coverage",
             label: "coverage",
@@ -65,6 +68,16 @@ impl Metrics {
             reading: "cost of each 15-frame window's nearest original window; 0 = copied snippets",
         },
         Column {
+            name: "order",
+            label: "order kept",
+            reading: "rank correlation of where each 15-frame window comes from in the original; 1 = its order stretched, ≈ 0 = reordered",
+        },
+        Column {
+            name: "ends",
+            label: "ends copied",
+            reading: "share of the result's two ends that copy the original's first or last moment; 0 = new openings and endings",
+        },
+        Column {
             name: "foot_skating",
             label: "foot skate (h/s)",
             reading: "speed of planted feet in skeleton heights per second; lower is better",
@@ -79,11 +92,13 @@ impl Metrics {
     ];
 
     /// Values in [`Metrics::COLUMNS`] order; `None` where a clip is too short for a window.
-    pub fn values(&self) -> [Option<f64>; 7] {
+    pub fn values(&self) -> [Option<f64>; COLUMN_COUNT] {
         [
             self.patch.coverage,
             self.patch.global_diversity,
             self.patch.local_diversity,
+            self.patch.order,
+            self.patch.ends,
             Some(self.foot_skating),
             Some(self.jitter),
             Some(self.speed_ratio),
@@ -93,19 +108,19 @@ impl Metrics {
 
     /// The inverse of [`Metrics::values`] (for metrics that crossed a message as numbers); a
     /// kinematic value that is missing reads as NaN.
-    pub fn from_values(v: [Option<f64>; 7]) -> Metrics {
+    pub fn from_values(v: [Option<f64>; COLUMN_COUNT]) -> Metrics {
         let number = |x: Option<f64>| x.unwrap_or(f64::NAN);
         Metrics {
-            patch: PatchScores { coverage: v[0], global_diversity: v[1], local_diversity: v[2] },
-            foot_skating: number(v[3]),
-            jitter: number(v[4]),
-            speed_ratio: number(v[5]),
-            root_drift: number(v[6]),
+            patch: PatchScores { coverage: v[0], global_diversity: v[1], local_diversity: v[2], order: v[3], ends: v[4] },
+            foot_skating: number(v[5]),
+            jitter: number(v[6]),
+            speed_ratio: number(v[7]),
+            root_drift: number(v[8]),
         }
     }
 
     /// Values as table text: coverage in percent, the rest with three significant-ish digits.
-    pub fn formatted(&self) -> [String; 7] {
+    pub fn formatted(&self) -> [String; COLUMN_COUNT] {
         let values = self.values();
         std::array::from_fn(|k| match values[k] {
             None => "–".to_string(),

@@ -25,6 +25,13 @@ pub struct PatchScores {
     pub global_diversity: Option<f64>,
     /// Mean cost of each result window's nearest original window (0 = only copied snippets).
     pub local_diversity: Option<f64>,
+    /// Spearman rank correlation between where each result window sits and where its nearest
+    /// original window sits: 1 = the original's order, stretched or squeezed; ≈ 0 = reordered.
+    pub order: Option<f64>,
+    /// Share of the result's two ends (first and last window) whose nearest original window is
+    /// the original's own first or last one: a sample that always opens on the clip's first pose
+    /// and closes on its last scores 1, wherever its middle comes from.
+    pub ends: Option<f64>,
 }
 
 /// Scores `result` against `original`, both `frames × channels`, row-major.
@@ -34,10 +41,13 @@ pub fn patch_scores(original: &[f32], result: &[f32], channels: usize) -> PatchS
     for c in &mut cost {
         *c = c.sqrt();
     }
+    let nearest = nearest_windows(&cost, rows, cols);
     PatchScores {
         coverage: coverage(&cost, rows, cols),
         global_diversity: global_diversity(&cost, rows, cols),
         local_diversity: local_diversity(&cost, rows, cols),
+        order: nearest.as_deref().and_then(rank_correlation),
+        ends: nearest.as_deref().map(|n| ends_copied(n, cols - LOCAL_WINDOW)),
     }
 }
 
@@ -78,6 +88,61 @@ fn local_diversity(cost: &[f32], rows: usize, cols: usize) -> Option<f64> {
         .map(|row| row.iter().copied().fold(f32::INFINITY, f32::min) as f64 / w as f64)
         .sum();
     Some(total / count as f64)
+}
+
+/// For each result window of `LOCAL_WINDOW` frames, the start of its nearest original window.
+fn nearest_windows(cost: &[f32], rows: usize, cols: usize) -> Option<Vec<usize>> {
+    let w = LOCAL_WINDOW;
+    if rows < w || cols < w {
+        return None;
+    }
+    let sums = window_sums(cost, rows, cols, w);
+    let nearest = sums
+        .chunks_exact(cols - w + 1)
+        .map(|row| row.iter().enumerate().fold((0, f32::INFINITY), |best, (j, &s)| if s < best.1 { (j, s) } else { best }).0)
+        .collect();
+    Some(nearest)
+}
+
+/// Spearman's ρ between window position and `nearest`; `None` when either does not vary.
+fn rank_correlation(nearest: &[usize]) -> Option<f64> {
+    let n = nearest.len();
+    let positions: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| nearest[i]);
+    // Tied values share their mean rank.
+    let mut ranks = vec![0.0; n];
+    let mut start = 0;
+    while start < n {
+        let end = (start..n).find(|&k| nearest[order[k]] != nearest[order[start]]).unwrap_or(n);
+        for &i in &order[start..end] {
+            ranks[i] = (start + end - 1) as f64 / 2.0;
+        }
+        start = end;
+    }
+    pearson(&positions, &ranks)
+}
+
+fn pearson(x: &[f64], y: &[f64]) -> Option<f64> {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx) * (a - mx);
+        syy += (b - my) * (b - my);
+    }
+    (sxx > 0.0 && syy > 0.0).then(|| sxy / (sxx * syy).sqrt())
+}
+
+/// 0, ½ or 1: how many of the result's ends copy the matching end of the original, whose last
+/// window starts at `last`. An end counts as copied when its match overlaps that end's window by
+/// more than half.
+fn ends_copied(nearest: &[usize], last: usize) -> f64 {
+    let near = |a: usize, b: usize| a.abs_diff(b) <= LOCAL_WINDOW / 2;
+    let first = near(nearest[0], 0) as u8;
+    let closing = near(nearest[nearest.len() - 1], last) as u8;
+    f64::from(first + closing) / 2.0
 }
 
 /// Dynamic programme over the result: `g[i]` = least total cost of covering frames `0..i` with
@@ -194,5 +259,34 @@ mod tests {
             (0..rows - w).map(|i| (0..=cols - w).map(|k| window(i, k, w)).fold(f64::INFINITY, f64::min)).sum::<f64>()
                 / (rows - w) as f64;
         assert!((local_diversity(&cost, rows, cols).unwrap() - local).abs() < 1e-5);
+    }
+
+    /// A `frames × 1` signal of distinct values, so each window has one exact match.
+    fn ramp(frames: usize) -> Vec<f32> {
+        (0..frames).map(|t| (t as f32 * 0.37).sin() * 2.0 + t as f32 * 0.05).collect()
+    }
+
+    #[test]
+    fn a_copy_keeps_order_and_ends_and_a_reordering_does_not() {
+        let original = ramp(90);
+        let copy = patch_scores(&original, &original, 1);
+        assert!((copy.order.unwrap() - 1.0).abs() < 1e-12);
+        assert_eq!(copy.ends, Some(1.0));
+        // The second half first: order turns negative-ish, neither end is the original's.
+        let swapped: Vec<f32> = original[45..].iter().chain(&original[..45]).copied().collect();
+        let s = patch_scores(&original, &swapped, 1);
+        assert!(s.order.unwrap() < 0.0, "order {:?}", s.order);
+        assert_eq!(s.ends, Some(0.0));
+        // Reversed in time: order −1 (windows are not time-symmetric, but the ramp's trend wins).
+        let reversed: Vec<f32> = original.iter().rev().copied().collect();
+        assert!(patch_scores(&original, &reversed, 1).order.unwrap() < -0.5);
+    }
+
+    #[test]
+    fn ties_share_their_rank_and_a_constant_has_no_order() {
+        assert_eq!(rank_correlation(&[3, 3, 3]), None);
+        let r = rank_correlation(&[0, 0, 1, 1]).unwrap();
+        // Ranks 0.5, 0.5, 2.5, 2.5 against 0..4: ρ = 4 / √20.
+        assert!((r - 4.0 / 20f64.sqrt()).abs() < 1e-12, "{r}");
     }
 }

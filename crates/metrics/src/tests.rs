@@ -75,8 +75,8 @@ fn stride_follows_ganimator() {
 fn values_round_trip() {
     let m = evaluate(&clip(), &shuffled(&clip(), 20));
     assert_eq!(Metrics::from_values(m.values()), m);
-    let short = Metrics::from_values([None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
-    assert_eq!(short.values(), [None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
+    let short = Metrics::from_values([None, None, None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
+    assert_eq!(short.values(), [None, None, None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
 }
 
 #[test]
