@@ -38,16 +38,16 @@ pub struct Status {
 
 pub struct TrainingRun {
     trainer: Trainer,
-    clip: gan::clip::Prepared,
+    prepared: gan::Prepared,
     last_losses: gan::Losses,
 }
 
 impl TrainingRun {
     pub fn start(motion: &Motion, preset: &str, device: &Device) -> Result<TrainingRun, String> {
         let config = config(preset)?;
-        let clip = gan::clip::Prepared::new(motion, FeatureOptions::default())?;
-        let trainer = Trainer::new(clip.train_data(), config, device).map_err(|e| e.to_string())?;
-        Ok(TrainingRun { trainer, clip, last_losses: gan::Losses::default() })
+        let prepared = gan::Prepared::new(motion, FeatureOptions::default())?;
+        let trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| e.to_string())?;
+        Ok(TrainingRun { trainer, prepared, last_losses: gan::Losses::default() })
     }
 
     /// One iteration: the smallest unit of work the trainer has.
@@ -84,11 +84,11 @@ impl TrainingRun {
     /// The model from the levels trained so far (all of them when training ran to the end).
     pub fn finish(self) -> Result<TrainedModel, String> {
         let gan = self.trainer.finish().map_err(|e| e.to_string())?;
-        Ok(TrainedModel(self.clip.into_model(gan)))
+        Ok(TrainedModel(self.prepared.into_model(gan)))
     }
 }
 
-pub struct TrainedModel(gan::clip::Model);
+pub struct TrainedModel(gan::Model);
 
 impl TrainedModel {
     /// Trained levels: the structure slider goes from 0 to one less.
@@ -97,7 +97,7 @@ impl TrainedModel {
     }
 
     pub async fn generate(&self, device: &Device, frames: usize, seed: u64, structure: usize) -> Result<Motion, String> {
-        let options = gan::clip::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
+        let options = gan::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
         self.0.generate_async(device, frames, &options).await
     }
 
@@ -106,6 +106,6 @@ impl TrainedModel {
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Result<TrainedModel, String> {
-        gan::clip::Model::from_bytes(bytes).map(TrainedModel).map_err(|e| e.to_string())
+        gan::Model::from_bytes(bytes).map(TrainedModel).map_err(|e| e.to_string())
     }
 }

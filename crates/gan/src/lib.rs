@@ -3,7 +3,7 @@
 //!
 //! `train` advances training in chunks ([`Trainer`]), `generate` samples a trained [`Gan`];
 //! `penalty` holds the exact gradient penalty, `contact` the differentiable foot-contact loss;
-//! `clip` connects it to motions ([`Prepared`] before training, [`Model`] after).
+//! `motion_model` connects it to motions ([`Prepared`] before training, [`Model`] after).
 //!
 //! The whole flow, the same on flex, native wgpu and WebGPU (await instead of `block_on`):
 //!
@@ -25,7 +25,6 @@
 //! ```
 
 pub mod bytes;
-pub mod clip;
 pub mod config;
 pub mod contact;
 pub mod device;
@@ -34,13 +33,14 @@ pub mod footfix;
 pub mod generate;
 pub mod losses;
 pub mod model;
+pub mod motion_model;
 pub mod nets;
 pub mod penalty;
 pub mod pyramid;
 pub mod rng;
 pub mod train;
 
-pub use clip::{GenerateOptions, Model, Prepared};
 pub use config::{Config, Preset, ReconstructionNoise, Scaling};
 pub use model::Gan;
+pub use motion_model::{GenerateOptions, Model, Prepared};
 pub use train::{Losses, Progress, TrainData, TrainError, Trainer};
