@@ -46,7 +46,7 @@ impl Track {
                 ends.iter().map(|&j| turn * (positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default())),
             );
         }
-        let feet = contacts::find_feet(&motion.skeleton);
+        let feet = contacts::find_feet_in(motion);
         let planted = contacts::contact_labels(motion, &feet, FeatureOptions::default().contact_speed);
         Track { label: label.to_string(), parents, positions: points, frame_time: motion.frame_time, feet, planted }
     }

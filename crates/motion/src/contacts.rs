@@ -1,12 +1,11 @@
-//! Feet and their ground contacts.
+//! Feet and their ground contacts, on any number of legs.
 //!
-//! Feet are found by name (`LeftFoot`, `RightToeBase`, `mixamorig:LeftToe_End`, `foot.L`,
-//! `l_ankle`, `Bip01 R Toe0`, …): per side the ankle/foot joint nearest the root and the toe below
-//! it. When no name matches, the fallback is topological: the leaf joints lowest in the rest pose
-//! (or in the first frame, when the rest pose does not stand) — the ends of the legs — and their
-//! parents when those are near the ground too. A foot is in
-//! contact while its speed stays under a threshold given in skeleton heights per second, so one
-//! setting fits any unit and frame rate.
+//! Feet are found from the motion and the tree ([`feet_by_motion`]): the joints that regularly
+//! rest on the floor, whatever their names, so a quadruped's or a crab's every leg counts. Names
+//! are a hint on top ([`feet_by_name`]: `LeftFoot`, `RightToeBase`, `mixamorig:LeftToe_End`,
+//! `foot.L`, `l_ankle`, `Bip01 R Toe0`, …): where a leg has named feet, those are its feet. A
+//! foot is in contact while its speed stays under a threshold given in skeleton heights per
+//! second, so one setting fits any unit and frame rate.
 
 use super::{Motion, Skeleton};
 use glam::Vec3;
@@ -116,70 +115,110 @@ pub fn feet_by_name(skeleton: &Skeleton) -> Vec<usize> {
     feet
 }
 
-/// Feet by shape in one pose (`positions` and `end_sites` per joint) standing along axis `up`:
-/// the leaves whose lowest point (the joint or its end site) lies within 10% of the skeleton
-/// height of the lowest point of all. They are grouped by leg (their nearest ancestor more than
-/// 25% of the height up), and each leg gives its lowest leaf and that leaf's parent when the
-/// parent lies within 15% too (toe and ankle). The root is never a foot.
-fn feet_by_topology(skeleton: &Skeleton, positions: &[Vec3], end_sites: &[Option<Vec3>], up: usize) -> Vec<usize> {
-    let children = skeleton.children();
-    let lowest = |j: usize| end_sites[j].map_or(positions[j][up], |e: Vec3| positions[j][up].min(e[up]));
-    let Some(ground) = (0..skeleton.len()).map(lowest).min_by(f32::total_cmp) else {
+/// How far above the floor (in skeleton heights) a joint still counts as on the ground: an ankle
+/// stands about 0.05 above it, a knee 0.25.
+const GROUND_BAND: f32 = 0.10;
+/// Share of the frames a joint must rest on the ground to be a contact ("regularly"; the feet of
+/// the shared Rokoko dance rest in 6 to 21 % of its frames).
+const RESTING_SHARE: f32 = 0.05;
+/// Speed in skeleton heights per second under which a foot rests (≈ 0.4 m/s for a person: planted
+/// feet and toes on the CMU walk stay under it at 30 and 120 fps while swinging feet reach ≈ 2.3).
+pub const CONTACT_SPEED: f32 = 0.25;
+
+/// The floor a clip stands on along `up`: the lowest joint of each frame, at its 2nd percentile
+/// so a stray frame does not sink it.
+fn floor_level(positions: &[Vec3], joints: usize, up: usize) -> f32 {
+    let mut lows: Vec<f32> =
+        positions.chunks(joints).map(|pose| pose.iter().map(|p| p[up]).fold(f32::INFINITY, f32::min)).collect();
+    lows.sort_by(f32::total_cmp);
+    lows.get(lows.len() / 50).copied().unwrap_or(0.0)
+}
+
+/// Feet found from the motion and the tree, on any number of legs: the joints that rest on the
+/// ground (within [`GROUND_BAND`] of the floor and slower than [`CONTACT_SPEED`]) in at least
+/// [`RESTING_SHARE`] of the frames, the root aside. Each connected part of such joints is one
+/// foot; it gives the joint where its chain ends or branches (a toe, or a foot with several toes)
+/// and that joint's parent when it rests too (the ankle above the toe). One frame says nothing of
+/// resting (a lone pose may lie on the floor): a clip of fewer than two frames is read as its rest
+/// pose held still, when that pose stands.
+pub fn feet_by_motion(motion: &Motion) -> Vec<usize> {
+    let skeleton = &motion.skeleton;
+    let n = skeleton.len();
+    let held;
+    let motion = if motion.frames() >= 2 {
+        motion
+    } else if skeleton.rest_pose_stands() {
+        held = rest_pose_held(skeleton);
+        &held
+    } else {
         return Vec::new();
     };
+    let frames = motion.frames();
+    let positions = motion.world_positions();
+    let up = motion.up_axis();
     let height = skeleton.height();
-    let above = |j: usize| positions[j][up] - ground;
-    let leg = |leaf: usize| skeleton.chain(leaf).into_iter().rev().find(|&a| above(a) > 0.25 * height);
-    let leaves = (0..skeleton.len()).filter(|&j| children[j].is_empty() && skeleton.parent(j).is_some());
-    let mut best: Vec<(Option<usize>, usize)> = Vec::new();
-    for leaf in leaves.filter(|&j| lowest(j) - ground <= 0.10 * height) {
-        match best.iter_mut().find(|(l, _)| *l == leg(leaf)) {
-            Some(entry) if lowest(leaf) < lowest(entry.1) => entry.1 = leaf,
-            Some(_) => {}
-            None => best.push((leg(leaf), leaf)),
-        }
-    }
+    let floor = floor_level(&positions, n, up);
+    let all: Vec<usize> = (0..n).collect();
+    let speeds = speeds_of(&positions, n, &all, motion.fps() as f32);
+    let rests = |f: usize, j: usize| {
+        positions[f * n + j][up] <= floor + GROUND_BAND * height && speeds[f * n + j] < CONTACT_SPEED * height
+    };
+    let resting: Vec<bool> = (0..n)
+        .map(|j| {
+            skeleton.parent(j).is_some() && (0..frames).filter(|&f| rests(f, j)).count() as f32 >= RESTING_SHARE * frames as f32
+        })
+        .collect();
+    let children = skeleton.children();
     let mut feet = Vec::new();
-    for (_, leaf) in best {
-        feet.push(leaf);
-        if let Some(parent) = skeleton.parent(leaf).filter(|&p| skeleton.parent(p).is_some())
-            && above(parent) <= 0.15 * height
-        {
-            feet.push(parent);
+    for top in (0..n).filter(|&j| resting[j] && !skeleton.parent(j).is_some_and(|p| resting[p])) {
+        let mut end = top;
+        while let [only] = children[end].iter().copied().filter(|&c| resting[c]).collect::<Vec<_>>()[..] {
+            end = only;
+        }
+        feet.push(end);
+        if end != top {
+            feet.extend(skeleton.parent(end));
         }
     }
     feet.sort_unstable();
-    feet.dedup();
     feet
 }
 
-fn rest_pose(skeleton: &Skeleton) -> (Vec<Vec3>, Vec<Option<Vec3>>) {
-    let rest = skeleton.rest_positions();
-    let ends = skeleton.joints.iter().zip(&rest).map(|(j, at)| j.end_site.map(|e| *at + e)).collect();
-    (rest, ends)
-}
-
-/// Feet by name, or by topology in the rest pose (along [`Skeleton::up_axis`]) when no name
-/// matches. Prefer [`find_feet_in`] when there is a motion.
-pub fn find_feet(skeleton: &Skeleton) -> Vec<usize> {
-    let by_name = feet_by_name(skeleton);
-    if !by_name.is_empty() {
-        return by_name;
+/// A one-frame motion holding the rest pose.
+fn rest_pose_held(skeleton: &Skeleton) -> Motion {
+    Motion {
+        skeleton: skeleton.clone(),
+        frame_time: 1.0,
+        rotations: vec![glam::Quat::IDENTITY; skeleton.len()],
+        translations: skeleton.joints.iter().map(|j| j.offset).collect(),
     }
-    let (positions, ends) = rest_pose(skeleton);
-    feet_by_topology(skeleton, &positions, &ends, skeleton.up_axis())
 }
 
-/// Feet by name, or by topology when no name matches: in the rest pose, or — when the rest pose
-/// does not stand (see [`Skeleton::rest_pose_stands`]) — in the motion's first frame along
-/// [`Motion::up_axis`].
+/// The feet of every leg: those [`feet_by_name`] finds, and those [`feet_by_motion`] finds on
+/// the other legs (a motion foot above or below a named one is on a named leg). Names are only a
+/// hint: a quadruped rigged as a biped names its hind feet and its front feet `Hand`.
 pub fn find_feet_in(motion: &Motion) -> Vec<usize> {
     let skeleton = &motion.skeleton;
-    if skeleton.rest_pose_stands() || motion.frames() == 0 || !feet_by_name(skeleton).is_empty() {
-        return find_feet(skeleton);
+    let named = feet_by_name(skeleton);
+    let on_a_named_leg = |j: usize| named.iter().any(|&f| skeleton.chain(j).contains(&f) || skeleton.chain(f).contains(&j));
+    let mut feet: Vec<usize> = feet_by_motion(motion).into_iter().filter(|&j| !on_a_named_leg(j)).collect();
+    feet.extend(&named);
+    feet.sort_unstable();
+    feet
+}
+
+/// `feet` grouped by leg, in skeleton order: feet on one path from the root (a toe and its
+/// ankle) are one leg.
+pub fn legs_of(skeleton: &Skeleton, feet: &[usize]) -> Vec<Vec<usize>> {
+    let mut legs: Vec<Vec<usize>> = Vec::new();
+    for &foot in feet {
+        let same_path = |other: &usize| skeleton.chain(foot).contains(other) || skeleton.chain(*other).contains(&foot);
+        match legs.iter_mut().find(|leg| leg.iter().any(same_path)) {
+            Some(leg) => leg.push(foot),
+            None => legs.push(vec![foot]),
+        }
     }
-    let first = motion.slice(0..1);
-    feet_by_topology(skeleton, &first.world_positions(), &first.world_end_sites(), motion.up_axis())
+    legs
 }
 
 /// Speed of each foot in units per second, row-major `frames × feet`: central differences inside
@@ -292,36 +331,126 @@ mod tests {
         skeleton(joints)
     }
 
-    /// A one-frame motion holding the rest pose.
-    fn still(skeleton: Skeleton) -> Motion {
-        let n = skeleton.len();
-        let translations = skeleton.joints.iter().map(|j| j.offset).collect();
-        Motion { skeleton, frame_time: 1.0 / 30.0, rotations: vec![glam::Quat::IDENTITY; n], translations }
-    }
-
     #[test]
-    fn feet_by_name_and_by_topology() {
+    fn feet_by_name_and_by_motion() {
         let named = biped(["UpLeg", "Leg", "Foot", "ToeBase"]);
         assert_eq!(feet_by_name(&named), vec![4, 5, 8, 9]);
-        assert_eq!(find_feet(&named), vec![4, 5, 8, 9]);
-        // Anonymous names: the lowest leaves (toes) and their parents (ankles) are found.
+        assert_eq!(find_feet_in(&rest_pose_held(&named)), vec![4, 5, 8, 9]);
+        // Anonymous names: the resting toes and the ankles above them are found.
         let mut anonymous = named.clone();
         for (n, joint) in anonymous.joints.iter_mut().enumerate() {
             joint.name = format!("j{n}");
         }
         assert!(feet_by_name(&anonymous).is_empty());
-        assert_eq!(find_feet(&anonymous), vec![4, 5, 8, 9]);
-        assert_eq!(find_feet_in(&still(anonymous.clone())), vec![4, 5, 8, 9]);
-        // A rest pose with every bone along +X says nothing: the first frame stands the rig up.
+        let held = rest_pose_held(&anonymous);
+        assert_eq!(find_feet_in(&held), vec![4, 5, 8, 9]);
+        // Without frames, the rest pose stands in for them.
+        assert_eq!(find_feet_in(&held.slice(0..0)), vec![4, 5, 8, 9]);
+        // A lone frame lying down says nothing either: the rest pose stands in for it too.
+        let mut lying = held.clone();
+        lying.rotations[0] = glam::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        assert_eq!(find_feet_in(&lying), vec![4, 5, 8, 9]);
+        // A rest pose with every bone along +X says nothing: the frames stand the rig up.
         let mut flat = anonymous.clone();
         for joint in &mut flat.joints[1..] {
             joint.offset = Vec3::new(joint.offset.length(), 0.0, 0.0);
         }
         assert!(!flat.rest_pose_stands());
-        // (Rotations would do it in a real file; local translations are simpler here.)
-        let mut standing = still(flat);
-        standing.translations = anonymous.joints.iter().map(|j| j.offset).collect();
+        let mut standing = rest_pose_held(&flat);
+        // Two frames (rotations would do it in a real file; local translations are simpler here).
+        standing.rotations = standing.rotations.repeat(2);
+        standing.translations = held.translations.repeat(2);
         assert_eq!(find_feet_in(&standing), vec![4, 5, 8, 9]);
+        assert!(find_feet_in(&standing.slice(0..0)).is_empty());
+    }
+
+    /// Joints of leg `k` in [`walker`]: hip, knee, ankle, toe.
+    fn leg_joints(k: usize) -> [usize; 4] {
+        let hip = 2 + 4 * k;
+        [hip, hip + 1, hip + 2, hip + 3]
+    }
+
+    /// A body (root, head) on `legs` legs of hip, knee, ankle and toe, stepping in place for 80
+    /// frames at 30 fps: each leg rests for half of a 20-frame cycle and lifts its foot 0.3 units
+    /// during the other half, the legs' phases spread over the cycle. `names` names leg `k`.
+    fn walker(legs: usize, names: impl Fn(usize) -> [String; 4]) -> Motion {
+        let mut joints = vec![joint("Body", None, [0.0, 1.0, 0.0], &[]), joint("Head", Some(0), [0.0, 0.3, 0.6], &[])];
+        joints[1].end_site = Some(Vec3::new(0.0, 0.1, 0.1));
+        for k in 0..legs {
+            let (side, z) = (if k % 2 == 0 { 1.0 } else { -1.0 }, 0.5 - (k / 2) as f32 * 0.4);
+            let [hip, knee, ankle, toe] = leg_joints(k);
+            let name = names(k);
+            joints.push(joint(&name[0], Some(0), [0.2 * side, 0.0, z], &[]));
+            joints.push(joint(&name[1], Some(hip), [0.2 * side, -0.4, 0.0], &[]));
+            joints.push(joint(&name[2], Some(knee), [0.0, -0.55, 0.0], &[]));
+            joints.push(joint(&name[3], Some(ankle), [0.0, -0.05, 0.1], &[]));
+            joints[toe].end_site = Some(Vec3::new(0.0, 0.0, 0.05));
+        }
+        let skeleton = skeleton(joints);
+        let rest: Vec<Vec3> = skeleton.joints.iter().map(|j| j.offset).collect();
+        let mut translations = Vec::new();
+        for f in 0..80 {
+            let mut pose = rest.clone();
+            for k in 0..legs {
+                let cycle = (f + 20 * k / legs) % 20;
+                let lift = if cycle < 10 { 0.0 } else { 0.3 * (std::f32::consts::PI * (cycle - 10) as f32 / 10.0).sin() };
+                pose[leg_joints(k)[2]].y += lift;
+            }
+            translations.extend(pose);
+        }
+        Motion { frame_time: 1.0 / 30.0, rotations: vec![glam::Quat::IDENTITY; translations.len()], skeleton, translations }
+    }
+
+    fn anonymous(k: usize) -> [String; 4] {
+        ["Hip", "Knee", "Ankle", "Claw"].map(|part| format!("Leg{k}{part}"))
+    }
+
+    #[test]
+    fn every_resting_leg_is_found_whatever_the_count() {
+        for legs in [2, 4, 6, 8] {
+            let motion = walker(legs, anonymous);
+            let want: Vec<usize> = (0..legs).flat_map(|k| leg_joints(k)[2..].to_vec()).collect();
+            assert_eq!(find_feet_in(&motion), want, "{legs} legs");
+            let grouped = legs_of(&motion.skeleton, &want);
+            assert_eq!(grouped, (0..legs).map(|k| leg_joints(k)[2..].to_vec()).collect::<Vec<_>>());
+        }
+        // A leg held up (a raised claw) never rests on the floor: it is no foot.
+        let mut raised = walker(6, anonymous);
+        let n = raised.skeleton.len();
+        for f in 0..raised.frames() {
+            raised.translations[f * n + leg_joints(5)[2]].y = 0.0;
+        }
+        let found = find_feet_in(&raised);
+        assert!(!found.contains(&leg_joints(5)[2]) && !found.contains(&leg_joints(5)[3]), "{found:?}");
+        assert_eq!(found.len(), 10);
+    }
+
+    #[test]
+    fn names_hint_the_legs_they_name_and_motion_finds_the_rest() {
+        // A quadruped rigged as a biped: hind legs named feet, front legs named hands.
+        let names = |k: usize| {
+            let side = ["L", "R"][k % 2];
+            match k / 2 {
+                0 => ["UpperArm", "Forearm", "Hand", "Finger0"].map(|p| format!("Bip01_{side}_{p}")),
+                _ => ["Thigh", "Calf", "Foot", "Toe0"].map(|p| format!("Bip01_{side}_{p}")),
+            }
+        };
+        let motion = walker(4, names);
+        let skeleton = &motion.skeleton;
+        let found: Vec<&str> = find_feet_in(&motion).iter().map(|&j| skeleton.joints[j].name.as_str()).collect();
+        assert_eq!(
+            found,
+            [
+                "Bip01_L_Hand",
+                "Bip01_L_Finger0",
+                "Bip01_R_Hand",
+                "Bip01_R_Finger0",
+                "Bip01_L_Foot",
+                "Bip01_L_Toe0",
+                "Bip01_R_Foot",
+                "Bip01_R_Toe0"
+            ]
+        );
     }
 
     #[test]

@@ -36,7 +36,7 @@
 //! running sum of the displacements before the current frame, with the height as is.
 //! [`Features::foot_positions`] is the reference result.
 
-use super::contacts::{contact_labels, find_feet_in};
+use super::contacts::{CONTACT_SPEED, contact_labels, find_feet_in};
 use super::rotation::{angle_between, quat_from_6d, quat_to_6d};
 use super::{Motion, Skeleton};
 use glam::{Quat, Vec3};
@@ -54,14 +54,13 @@ pub struct FeatureOptions {
     /// is static too.
     pub static_epsilon: f32,
     /// A foot is in contact while its speed is under this many skeleton heights per second
-    /// (0.25 by default, ≈ 0.4 m/s for a person: planted feet and toes on the CMU walk stay under
-    /// it at 30 and 120 fps while swinging feet reach ≈ 2.3).
+    /// ([`CONTACT_SPEED`] by default).
     pub contact_speed: f32,
 }
 
 impl Default for FeatureOptions {
     fn default() -> Self {
-        FeatureOptions { feet: None, exclude: Vec::new(), static_epsilon: 1e-5, contact_speed: 0.25 }
+        FeatureOptions { feet: None, exclude: Vec::new(), static_epsilon: 1e-5, contact_speed: CONTACT_SPEED }
     }
 }
 

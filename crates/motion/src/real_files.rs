@@ -1,7 +1,7 @@
 //! Tests on the real BVH files in `../shared/bvh` (skipped, saying so, when the folder is absent).
 
 use super::Motion;
-use super::contacts::{feet_by_name, find_feet, find_feet_in};
+use super::contacts::{feet_by_motion, feet_by_name, find_feet_in};
 use super::features::{FeatureOptions, Features};
 use super::rotation::angle_between;
 use glam::Vec3;
@@ -127,18 +127,16 @@ fn feet_found_by_name_on_every_file() {
         let mut want = want.to_vec();
         want.sort_by_key(|n| skeleton.find(n).unwrap());
         assert_eq!(feet, want, "{name}");
-        assert_eq!(find_feet(skeleton), feet_by_name(skeleton));
-        assert_eq!(find_feet_in(&motion), feet_by_name(skeleton));
-        // The topology fallback finds leg ends too (the lowest leaves of the rest pose).
-        let mut anonymous = motion.clone();
-        anonymous.skeleton.joints.iter_mut().enumerate().for_each(|(n, j)| j.name = format!("j{n}"));
-        let fallback = find_feet_in(&anonymous);
-        let found: Vec<&str> = fallback.iter().map(|&j| skeleton.joints[j].name.as_str()).collect();
-        println!("{name}: feet {feet:?}; by topology {found:?}");
-        // Two legs, each giving a toe and perhaps the ankle above it, all on the named feet.
-        assert!((2..=4).contains(&fallback.len()), "{name}: topology found {found:?}");
+        // People rest on their feet only: the motion finds no other leg.
+        assert_eq!(find_feet_in(&motion), feet_by_name(skeleton), "{name}");
+        let by_motion = feet_by_motion(&motion);
+        let found: Vec<&str> = by_motion.iter().map(|&j| skeleton.joints[j].name.as_str()).collect();
+        println!("{name}: feet {feet:?}; by motion {found:?}");
+        // Two legs, each giving a toe (or a foot with several toes) and perhaps the joint above
+        // it, all on the named feet.
+        assert!((2..=4).contains(&by_motion.len()), "{name}: the motion found {found:?}");
         let on_a_foot = |j: usize| skeleton.chain(j).iter().any(|a| feet.contains(&skeleton.joints[*a].name.as_str()));
-        assert!(fallback.iter().all(|&j| on_a_foot(j)), "{name}: topology found {found:?}");
+        assert!(by_motion.iter().all(|&j| on_a_foot(j)), "{name}: the motion found {found:?}");
     }
 }
 
