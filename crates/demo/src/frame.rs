@@ -39,7 +39,7 @@ impl<'a> Frame<'a> {
         }
     }
 
-    fn forward_kinematics(&mut self) {
+    pub fn forward_kinematics(&mut self) {
         let Frame { skeleton, local, translation, world_rotation, world_position } = self;
         forward_kinematics(skeleton, local, translation, world_rotation, world_position);
     }
@@ -58,7 +58,7 @@ impl<'a> Frame<'a> {
     /// Poses a two-bone limb from its root joint's world position (posed parents, limb not yet)
     /// so the middle joint and the end land where [`ik::two_bone`] says. Returns the lower bone's
     /// world rotation.
-    fn solve_limb(&mut self, [upper, lower, end]: [usize; 3], target: Vec3, pole: Vec3, rest_pole: Vec3) -> Quat {
+    pub fn solve_limb(&mut self, [upper, lower, end]: [usize; 3], target: Vec3, pole: Vec3, rest_pole: Vec3) -> Quat {
         let root = self.world_position[upper];
         let TwoBone { mid, end: tip, hinge } = ik::two_bone(root, target, [self.bone(lower), self.bone(end)], pole);
         let rest_hinge = self.rest_hinge(lower, rest_pole);

@@ -21,6 +21,7 @@ use motif_motion::Motion;
 use schedule::choreograph;
 use std::ops::Range;
 
+pub mod creature;
 mod easing;
 pub mod fixtures;
 mod frame;
@@ -81,24 +82,34 @@ pub struct Dance {
 }
 
 impl Dance {
-    /// The dance as BVH values rounded to 4 decimals (1e-4 cm, 1e-4°), which keeps files small.
+    /// The dance as BVH, rounded as [`rounded_bvh`] says.
     pub fn to_bvh(&self) -> Bvh {
-        let mut bvh = self.motion.to_bvh();
-        for value in &mut bvh.values {
-            // `+ 0.0` turns -0 into 0.
-            *value = (*value * 1e4).round() / 1e4 + 0.0;
-        }
-        bvh
+        rounded_bvh(&self.motion)
     }
+}
+
+/// A motion as BVH values rounded to 4 decimals (1e-4 cm, 1e-4°), which keeps files small.
+pub fn rounded_bvh(motion: &Motion) -> Bvh {
+    let mut bvh = motion.to_bvh();
+    for value in &mut bvh.values {
+        // `+ 0.0` turns -0 into 0.
+        *value = (*value * 1e4).round() / 1e4 + 0.0;
+    }
+    bvh
+}
+
+/// Frames at [`FPS`] of a clip `seconds` long, or why that length is out of range.
+fn frames_for(seconds: f64) -> Result<usize, String> {
+    if !(MIN_SECONDS..=MAX_SECONDS).contains(&seconds) {
+        return Err(format!("demo length must be from {MIN_SECONDS} to {MAX_SECONDS} seconds, got {seconds}"));
+    }
+    Ok((seconds * FPS).round() as usize)
 }
 
 /// Generates the dance, or says why the options are out of range.
 pub fn generate(options: &Options) -> Result<Dance, String> {
     let Options { seconds, seed } = *options;
-    if !(MIN_SECONDS..=MAX_SECONDS).contains(&seconds) {
-        return Err(format!("demo length must be from {MIN_SECONDS} to {MAX_SECONDS} seconds, got {seconds}"));
-    }
-    let frames = (seconds * FPS).round() as usize;
+    let frames = frames_for(seconds)?;
     let moves = ((seconds / MOVE_SECONDS).round() as usize).max(1);
     let beat = (seconds / moves as f64 / f64::from(BEATS)) as f32;
     let skeleton = skeleton();

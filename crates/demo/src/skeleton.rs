@@ -17,35 +17,33 @@ pub const ARM: [[usize; 4]; 2] = [[17, 18, 19, 20], [24, 25, 26, 27]];
 /// +1 for the left side (+X), -1 for the right.
 pub const SIDE: [f32; 2] = [1.0, -1.0];
 
+/// Builds a skeleton joint by joint: the root with position and ZYX rotation channels, every
+/// other joint with ZYX rotation channels (the cgspeed CMU layout).
+pub(crate) struct Builder(pub Vec<Joint>);
+
+impl Builder {
+    /// Adds a joint and returns its index.
+    pub fn add(&mut self, name: &str, parent: Option<usize>, offset: [f32; 3], end: Option<[f32; 3]>) -> usize {
+        let first_channel = self.0.last().map_or(0, |j| j.first_channel + j.channels.len());
+        let rotation = [Channel::Zrotation, Channel::Yrotation, Channel::Xrotation];
+        let channels = match parent {
+            None => [[Channel::Xposition, Channel::Yposition, Channel::Zposition], rotation].concat(),
+            Some(_) => rotation.to_vec(),
+        };
+        self.0.push(Joint {
+            name: name.to_string(),
+            parent,
+            offset: Vec3::from(offset),
+            channels,
+            first_channel,
+            end_site: end.map(Vec3::from),
+        });
+        self.0.len() - 1
+    }
+}
+
 /// The 31-joint CMU-style skeleton (the cgspeed names, hierarchy and channel layout).
 pub fn skeleton() -> Skeleton {
-    struct Builder(Vec<Joint>);
-    impl Builder {
-        fn add(&mut self, name: &str, parent: Option<usize>, offset: [f32; 3], end: Option<[f32; 3]>) -> usize {
-            let first_channel = self.0.last().map_or(0, |j| j.first_channel + j.channels.len());
-            let channels = if parent.is_none() {
-                vec![
-                    Channel::Xposition,
-                    Channel::Yposition,
-                    Channel::Zposition,
-                    Channel::Zrotation,
-                    Channel::Yrotation,
-                    Channel::Xrotation,
-                ]
-            } else {
-                vec![Channel::Zrotation, Channel::Yrotation, Channel::Xrotation]
-            };
-            self.0.push(Joint {
-                name: name.to_string(),
-                parent,
-                offset: Vec3::from(offset),
-                channels,
-                first_channel,
-                end_site: end.map(Vec3::from),
-            });
-            self.0.len() - 1
-        }
-    }
     let mut b = Builder(Vec::with_capacity(31));
     let hips = b.add("Hips", None, [0.0; 3], None);
     for (side, s) in [("Left", 1.0), ("Right", -1.0)] {

@@ -23,11 +23,14 @@ pub struct Style {
     pub ballistic: bool,
     /// How much of the foot's pull on the pelvis it loses mid-swing (1: pelvis over the other foot).
     pub unweight: f32,
+    /// Share of the swing at each end in which the foot only rises or sets down, travelling in
+    /// between: a foot that clears the floor before it moves never slides on it.
+    pub clear: f32,
 }
 
 impl Style {
     pub fn step(height: f32, pitch: f32) -> Style {
-        Style { height, pitch, reach: 0.0, ballistic: false, unweight: 0.6 }
+        Style { height, pitch, reach: 0.0, ballistic: false, unweight: 0.6, clear: 0.0 }
     }
 }
 
@@ -84,7 +87,7 @@ impl FootPlan {
         };
         let s = (t - step.lift) / (step.land - step.lift);
         let style = step.style;
-        let e = smoothstep(s);
+        let e = smoothstep((s - style.clear) / (1.0 - 2.0 * style.clear));
         let yaw = step.from.yaw + (step.to.yaw - step.from.yaw) * e;
         let lift = if style.ballistic { 4.0 * s * (1.0 - s) } else { hump(s) };
         let heading = Vec3::new(yaw.sin(), 0.0, yaw.cos());

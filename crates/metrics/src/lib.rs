@@ -12,8 +12,9 @@ pub mod patch;
 
 pub use patch::{PatchScores, patch_scores};
 
+use glam::Vec3;
 use motif_motion::Motion;
-use motif_motion::contacts::{contact_labels, find_feet_in, floor_heights};
+use motif_motion::contacts::{contact_labels, find_feet_in, floor_heights, legs_of};
 use motif_motion::features::FeatureOptions;
 use motif_motion::rotation::quat_to_6d;
 
@@ -126,17 +127,32 @@ pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
     let joints = original.skeleton.len();
     let (p, q) = (original.world_positions(), result.world_positions());
     let up = original.up_axis();
-    let heights = floor_heights(&p, joints, &feet, up);
-    let ground = kinematic::Ground { up, feet: &feet, heights: &heights, tolerance: PLANT_TOLERANCE * height as f32 };
     let speed = kinematic::mean_joint_speed(&p, joints, original.frame_time);
     let extent = |positions| kinematic::horizontal_extent(positions, joints, 0, up).max(MIN_ROOT_EXTENT * height);
     Metrics {
         patch: patch_scores(&a, &b, channels),
-        foot_skating: kinematic::foot_skating(&q, joints, result.frame_time, &ground) / height,
+        foot_skating: planted_skate(original, &p, result, &q, &feet),
         jitter: kinematic::mean_jerk(&q, joints, result.frame_time) / height,
         speed_ratio: if speed > 0.0 { kinematic::mean_joint_speed(&q, joints, result.frame_time) / speed } else { 1.0 },
         root_drift: extent(&q) / extent(&p),
     }
+}
+
+/// Foot skating of `result` (same skeleton as `original`) on each leg of `original`: its
+/// contacts grouped by leg ([`legs_of`]), and their skating in skeleton heights per second.
+pub fn foot_skating_per_leg(original: &Motion, result: &Motion) -> Vec<(Vec<usize>, f64)> {
+    let (p, q) = (original.world_positions(), result.world_positions());
+    let legs = legs_of(&original.skeleton, &find_feet_in(original));
+    legs.into_iter().map(|leg| (leg.clone(), planted_skate(original, &p, result, &q, &leg))).collect()
+}
+
+/// Mean speed of `result`'s `feet` (world positions `q`) where they stand on `original`'s floor
+/// (positions `p`), in skeleton heights per second.
+fn planted_skate(original: &Motion, p: &[Vec3], result: &Motion, q: &[Vec3], feet: &[usize]) -> f64 {
+    let (joints, up, height) = (original.skeleton.len(), original.up_axis(), original.skeleton.height());
+    let heights = floor_heights(p, joints, feet, up);
+    let ground = kinematic::Ground { up, feet, heights: &heights, tolerance: PLANT_TOLERANCE * height };
+    kinematic::foot_skating(q, joints, result.frame_time, &ground) / height as f64
 }
 
 /// How [`evaluate_shared`] matched two skeletons.

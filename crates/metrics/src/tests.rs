@@ -67,6 +67,30 @@ fn planted_feet_that_slide_skate() {
 }
 
 #[test]
+fn synthetic_creatures_do_not_skate_on_any_leg() {
+    for creature in motif_demo::creature::Creature::ALL {
+        let walk = motif_demo::creature::generate(creature, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap();
+        let motion = Motion::from_bvh(&walk.to_bvh());
+        let legs = foot_skating_per_leg(&motion, &motion);
+        assert_eq!(legs.len(), walk.legs.len(), "{creature:?}: {legs:?}");
+        for (leg, skate) in &legs {
+            println!("{creature:?} leg {leg:?}: original skates {skate:.2e} heights/s");
+            assert!(*skate < 1e-3, "{creature:?} leg {leg:?}: {skate} heights/s");
+        }
+        assert!(evaluate(&motion, &motion).foot_skating < 1e-3);
+        // Dragging the body along drags every planted foot: each leg skates.
+        let mut dragged = motion.clone();
+        let n = motion.skeleton.len();
+        for f in 0..motion.frames() {
+            dragged.translations[f * n].x += 10.0 * f as f32 / 30.0;
+        }
+        for (leg, skate) in foot_skating_per_leg(&motion, &dragged) {
+            assert!(skate > 0.05, "{creature:?} leg {leg:?}: {skate} heights/s");
+        }
+    }
+}
+
+#[test]
 fn stride_follows_ganimator() {
     assert_eq!([120.0, 100.0, 60.0, 50.0, 30.0, 24.0, 119.875].map(ganimator_stride), [4, 2, 2, 1, 1, 1, 4]);
 }

@@ -374,10 +374,11 @@ mod tests {
     /// frames at 30 fps: each leg rests for half of a 20-frame cycle and lifts its foot 0.3 units
     /// during the other half, the legs' phases spread over the cycle. `names` names leg `k`.
     fn walker(legs: usize, names: impl Fn(usize) -> [String; 4]) -> Motion {
-        let mut joints = vec![joint("Body", None, [0.0, 1.0, 0.0], &[]), joint("Head", Some(0), [0.0, 0.3, 0.6], &[])];
+        let mut joints = vec![joint("Body", None, [0.0, 1.0, 0.0], &[]), joint("Head", Some(0), [0.0, 0.3, 0.3], &[])];
         joints[1].end_site = Some(Vec3::new(0.0, 0.1, 0.1));
         for k in 0..legs {
-            let (side, z) = (if k % 2 == 0 { 1.0 } else { -1.0 }, 0.5 - (k / 2) as f32 * 0.4);
+            // Pairs of legs 0.4 apart, centred under the body.
+            let (side, z) = (if k % 2 == 0 { 1.0 } else { -1.0 }, 0.2 * (legs / 2 - 1) as f32 - 0.4 * (k / 2) as f32);
             let [hip, knee, ankle, toe] = leg_joints(k);
             let name = names(k);
             joints.push(joint(&name[0], Some(0), [0.2 * side, 0.0, z], &[]));

@@ -5,6 +5,7 @@
 //! a joint without a parent takes its local transform as its world transform.
 
 use super::{Motion, Skeleton};
+use crate::contacts::feet_by_name;
 use crate::skeleton::{extent, up_axis_of};
 use glam::{Quat, Vec3};
 
@@ -60,15 +61,31 @@ impl Motion {
         self.world_transforms().0
     }
 
-    /// The world axis the character stands along, by `up_axis_of` the joints' extent summed
-    /// over (up to 64 evenly spaced) frames. A clip without frames uses its rest pose.
+    /// The world axis the character stands along, Y (1) or Z (2), over (up to 64 evenly spaced)
+    /// frames. A figure with human-named feet (see `contacts::feet_by_name`) stands along
+    /// `up_axis_of` the joints' extent: people are taller than wide or deep. Other figures (a dog,
+    /// a crab) may be longer than tall, so there it is the axis along which the leaf joints (feet,
+    /// head, tail) lie furthest from the root on average: the legs hang down it; the extent
+    /// decides a tie. A clip without frames uses its rest pose.
     pub fn up_axis(&self) -> usize {
         let (frames, n) = (self.frames(), self.skeleton.len());
         if frames == 0 {
             return self.skeleton.up_axis();
         }
-        let positions = self.world_positions();
-        up_axis_of((0..frames).step_by(frames.div_ceil(64)).map(|f| extent(&positions[f * n..(f + 1) * n])).sum())
+        let positions = &self.world_positions();
+        let sampled = || (0..frames).step_by(frames.div_ceil(64));
+        let by_extent = || up_axis_of(sampled().map(|f| extent(&positions[f * n..(f + 1) * n])).sum());
+        if !feet_by_name(&self.skeleton).is_empty() {
+            return by_extent();
+        }
+        let children = self.skeleton.children();
+        let leaves: Vec<usize> = (1..n).filter(|&j| children[j].is_empty()).collect();
+        let hang: Vec3 = sampled().flat_map(|f| leaves.iter().map(move |&j| positions[f * n + j] - positions[f * n])).sum();
+        let (y, z) = (hang.y.abs(), hang.z.abs());
+        if (y - z).abs() <= 1e-3 * (y + z) {
+            return by_extent();
+        }
+        if z > y { 2 } else { 1 }
     }
 
     /// World positions of the end sites, row-major `frames × joints` (`None` where a joint has

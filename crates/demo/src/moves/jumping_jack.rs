@@ -22,7 +22,7 @@ fn jump_height(m: &Scheduled) -> f32 {
 }
 
 pub fn plan(m: &Scheduled, feet: &mut [FootPlan; 2]) {
-    let style = Style { height: 1.4 * jump_height(m), pitch: 0.3, reach: 0.0, ballistic: true, unweight: 0.0 };
+    let style = Style { height: 1.4 * jump_height(m), pitch: 0.3, reach: 0.0, ballistic: true, unweight: 0.0, clear: 0.0 };
     for j in 0..6 {
         let x = if j % 2 == 0 { 24.0 } else { STANCE_X };
         let takeoff = TAKEOFF + j as f32;

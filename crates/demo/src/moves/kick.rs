@@ -20,6 +20,7 @@ pub fn plan(m: &Scheduled, feet: &mut [FootPlan; 2]) {
             reach: 78.0,
             ballistic: false,
             unweight: 0.97,
+            clear: 0.0,
         };
         m.step(feet, foot, k + 0.2, k + 1.8, m.plant(SIDE[foot] * STANCE_X, 0.0), style);
     }
