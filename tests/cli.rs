@@ -226,6 +226,29 @@ fn resize_refuses_a_nan_ratio() {
 }
 
 #[test]
+fn demo_creatures_show_every_leg_in_inspect() {
+    for (creature, legs) in [("quadruped", 4), ("hexapod", 6)] {
+        let output = scratch(&format!("{creature}.bvh"));
+        let out = motif(&["demo", "--creature", creature, "-o", output.to_str().unwrap(), "--seconds", "6"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = motif(&["inspect", output.to_str().unwrap()]);
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        let feet = stdout.lines().find(|l| l.starts_with("feet:")).unwrap();
+        assert!(feet.ends_with(&format!("({legs} legs)")), "{feet}");
+        assert_eq!(feet.matches(", ").count(), 2 * legs - 1, "an ankle and a toe a leg: {feet}");
+    }
+    let line = refusal(&["demo", "--creature", "octopus", "-o", "{}"]);
+    assert!(line.contains("unknown creature \"octopus\" (quadruped, hexapod)"), "{line}");
+}
+
+#[test]
+fn resize_refuses_feet_the_clip_does_not_have() {
+    let out = scratch("feet.bvh");
+    let line = refusal(&["resize", "{}", "--ratio", "2", "--preset", "tiny", "--feet", "Hips,Nope", "-o", out.to_str().unwrap()]);
+    assert_eq!(line, "motif: --feet: the clip has no joint named \"Nope\" (see motif inspect)");
+}
+
+#[test]
 fn resize_refuses_a_structure_level_past_the_finest() {
     let out = scratch("structure.bvh");
     let line =

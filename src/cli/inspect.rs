@@ -3,7 +3,7 @@
 use super::{Failure, read_bvh};
 use motif_bvh::Channel;
 use motif_motion::Motion;
-use motif_motion::contacts::find_feet_in;
+use motif_motion::contacts::{find_feet_in, legs_of};
 use motif_motion::features::{FeatureOptions, static_joints};
 use std::path::PathBuf;
 
@@ -38,7 +38,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
     println!("fps:        {:.3} (frame time {})", motion.fps(), bvh.frame_time);
     println!("duration:   {:.3} s", motion.duration());
     println!("height:     {:.3} units", skeleton.height());
-    println!("feet:       {}", names(&mut find_feet_in(&motion).into_iter()));
+    let feet = find_feet_in(&motion);
+    let legs = legs_of(skeleton, &feet).len();
+    let plural = if legs == 1 { "" } else { "s" };
+    println!("feet:       {} ({legs} leg{plural})", names(&mut feet.into_iter()));
     let statics = static_joints(&motion, FeatureOptions::default().static_epsilon);
     let count = statics.iter().filter(|&&s| s).count();
     println!("static:     {count} joints: {}", names(&mut (0..statics.len()).filter(|&j| statics[j])));

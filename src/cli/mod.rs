@@ -32,7 +32,7 @@ enum Command {
     Eval(eval::Args),
     /// Run every method on one clip and print a markdown table of metrics and wall times.
     Compare(compare::Args),
-    /// Write the synthetic demo dance (a seeded sequence of distinct moves) as a BVH file.
+    /// Write the synthetic demo dance (a seeded sequence of distinct moves), or a synthetic creature's walk, as a BVH file.
     Demo(demo::Args),
     /// Draw clips as rows of stick figures over time (SVG), to see whether they move alike.
     Filmstrip(filmstrip::Args),

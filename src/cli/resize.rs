@@ -55,6 +55,10 @@ pub struct GanArgs {
     /// Use this trained model instead of training.
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// The contact joints, by name (e.g. `--feet LeftFoot,LeftToeBase`), instead of those found
+    /// (see `motif inspect`); kept in a saved model.
+    #[arg(long, value_delimiter = ',', conflicts_with = "model")]
+    pub feet: Option<Vec<String>>,
     /// Print the pyramid (levels, lengths, noise amplitudes) and training details.
     #[arg(long)]
     pub verbose: bool,
@@ -127,7 +131,11 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
 }
 
 fn train(motion: &Motion, args: &GanArgs, device: &burn::prelude::Device) -> Result<Model, Failure> {
-    let prepared = Prepared::new(motion, FeatureOptions::default()).map_err(Failure)?;
+    if let Some(unknown) = args.feet.iter().flatten().find(|name| motion.skeleton.find(name).is_none()) {
+        return Err(Failure::flag("feet", format!("the clip has no joint named {unknown:?} (see motif inspect)")));
+    }
+    let options = FeatureOptions { feet: args.feet.clone(), ..FeatureOptions::default() };
+    let prepared = Prepared::new(motion, options).map_err(Failure)?;
     let preset = args.preset;
     let config = Config { seed: args.seed, ..Config::preset(preset) };
     let mut trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| Failure(e.to_string()))?;

@@ -103,7 +103,8 @@ fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], hip_parent: Quat, target: Vec3)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use motif_motion::contacts::{contact_labels, find_feet_in};
+    use motif_demo::creature::{self, Creature};
+    use motif_motion::contacts::{contact_labels, find_feet_in, legs_of};
     use motif_motion::features::FeatureOptions;
 
     /// Per contact run of each foot the fix moves: how far the ankle strays from where the run
@@ -166,6 +167,41 @@ mod tests {
             assert!(!after.is_empty());
             // The ends of a stance are out of the leg's reach from the run's mean, so some drift stays.
             assert!(mean(&after) < 0.7 * mean(&before) && max(&after) < max(&before), "{name}: the fix does not hold the feet");
+        }
+    }
+
+    #[test]
+    fn holds_every_leg_of_the_synthetic_creatures() {
+        for kind in Creature::ALL {
+            let motion = creature::generate(kind, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap().motion;
+            let feet = find_feet_in(&motion);
+            let contacts = contact_labels(&motion, &feet, FeatureOptions::default().contact_speed);
+            let (height, n) = (motion.skeleton.height(), motion.skeleton.len());
+            // Every planted foot slides as the body is dragged forward half a percent of its
+            // height a frame.
+            let mut dragged = motion.clone();
+            for t in 0..motion.frames() {
+                dragged.translations[t * n].z += 0.005 * height * t as f32;
+            }
+            let mut fixed = dragged.clone();
+            fix_foot_skate(&mut fixed, &feet, &contacts);
+            for leg in legs_of(&motion.skeleton, &feet) {
+                let columns: Vec<usize> = leg.iter().map(|j| feet.iter().position(|f| f == j).unwrap()).collect();
+                let on: Vec<bool> = contacts.chunks(feet.len()).flat_map(|row| columns.iter().map(move |&c| row[c])).collect();
+                let [before, after] = [&dragged, &fixed].map(|m| run_drifts(m, &leg, &on));
+                let mean = |d: &[f32]| d.iter().sum::<f32>() / d.len() as f32 / height;
+                let names: Vec<&str> = leg.iter().map(|&j| motion.skeleton.joints[j].name.as_str()).collect();
+                eprintln!(
+                    "{kind:?} {names:?}: {} runs, mean drift per run {:.3e} -> {:.3e} skeleton heights",
+                    after.len(),
+                    mean(&before),
+                    mean(&after)
+                );
+                assert!(
+                    !after.is_empty() && mean(&after) < 0.3 * mean(&before),
+                    "{kind:?} {names:?}: the fix does not hold the leg"
+                );
+            }
         }
     }
 }
