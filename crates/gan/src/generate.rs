@@ -1,7 +1,7 @@
 //! Generation from a trained pyramid: one pass, fresh noise at every level as in training.
 
 use super::model::Gan;
-use super::nets::{read_async, upload};
+use super::nets::{PAD, read_async, upload};
 use super::pyramid;
 use super::rng::{Draws, Rng};
 use super::train::{Upsampler, residual, scaled};
@@ -17,6 +17,12 @@ impl Gan {
     /// diverse: walk at 2× global diversity 1.31 against 1.41 without foot fix, same coverage).
     /// Levels beyond those trained are filled by linear resampling, so a model from a cancelled
     /// run still gives the right length.
+    ///
+    /// An expansion from noise runs `edge_margin` frames longer at each end and the margins are
+    /// cut off: the generators know where a sequence ends (padding), and in training the clip's
+    /// ends were always its first and last poses, so without the margin samples tend to open and
+    /// close on them (benches/quality.rs: "ends copied"). Not for summaries: in a short output the
+    /// margins are where the clip's first and last moves come from, and coverage drops.
     pub async fn generate_features(
         &self,
         device: &Device,
@@ -27,11 +33,20 @@ impl Gan {
         if frames < 2 {
             return Err(format!("cannot generate {frames} frames (at least 2)"));
         }
-        let targets = pyramid::target_lengths(&self.lengths, frames);
         let start = keep_structure.min(self.generators.len() - 1);
+        let margin = if start == 0 && frames > self.frames() { self.edge_margin() } else { 0 };
+        let targets = pyramid::target_lengths(&self.lengths, frames + 2 * margin);
         let mut rng = Rng::new(seed);
         let noise = scaled(&rng.noise_map(self.channels, targets[start]), self.amplitudes[start]);
-        self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await
+        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await?;
+        Ok(out[margin * self.channels..(margin + frames) * self.channels].to_vec())
+    }
+
+    /// Output frames within reach of the coarsest generator's view of a sequence end: its
+    /// receptive half-width (`PAD` per layer) in coarsest frames, brought to the clip's rate.
+    fn edge_margin(&self) -> usize {
+        let half_width = (self.generator_widths().len() - 1) * PAD;
+        (half_width as f64 * self.frames() as f64 / self.lengths[0] as f64).ceil() as usize
     }
 
     /// The pyramid's reconstruction of the original from the fixed noise map z*.
