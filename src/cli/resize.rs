@@ -111,9 +111,7 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
         Some(path) => {
             let bytes = std::fs::read(path).map_err(|e| Failure::io(path, e))?;
             let model = Model::from_bytes(&bytes).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
-            if model.features.template.skeleton != motion.skeleton {
-                return Err(Failure(format!("{}: the model was trained on another skeleton", path.display())));
-            }
+            model.check_skeleton(&motion.skeleton).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
             check_structure(args.keep_structure, model.gan.generators.len())?;
             model
         }

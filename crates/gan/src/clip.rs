@@ -235,6 +235,15 @@ impl Model {
         pollster::block_on(self.generate_async(device, frames, options))
     }
 
+    /// Refuses a clip on another skeleton than the one trained on: its poses would not decode, and
+    /// the metrics compare joint by joint.
+    pub fn check_skeleton(&self, skeleton: &Skeleton) -> Result<(), String> {
+        match self.features.template.skeleton == *skeleton {
+            true => Ok(()),
+            false => Err("the model was trained on another skeleton".into()),
+        }
+    }
+
     /// The clip's length at the input's frame rate.
     pub fn input_frames(&self) -> usize {
         working_frames(self.gan.frames(), self.features.template.frame_time, self.input_frame_time)
@@ -392,6 +401,12 @@ mod tests {
         let loaded = Model::from_bytes(&bytes).unwrap();
         assert_eq!(loaded, model);
         assert_eq!(loaded.generate(&device, 96, &options).unwrap(), a);
+
+        // The model is for its clip's skeleton only: a renamed joint is another skeleton.
+        assert_eq!(loaded.check_skeleton(&input.skeleton), Ok(()));
+        let mut other = input.skeleton.clone();
+        other.joints[1].name.push('2');
+        assert_eq!(loaded.check_skeleton(&other), Err("the model was trained on another skeleton".into()));
 
         // Damaged files are named as such.
         assert_eq!(Model::from_bytes(b"hello"), Err(ModelError::NotAModel));
