@@ -1,7 +1,8 @@
-//! The page's side of the engine worker: starts it and passes messages both ways.
+//! The page's side of the engine worker: starts it and passes messages both ways. Which answers the
+//! page still wants is `protocol::waiting`'s business, not this file's.
 
 use super::dom;
-use super::protocol::{Reply, Request};
+use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, js};
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::closure::Closure;
@@ -10,16 +11,17 @@ use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
 pub struct Engine {
     worker: Worker,
-    /// Requests sent before the worker first answered: until its wasm has loaded and its handler
-    /// is in place, a message posted to it would be dropped.
+    /// Requests sent before the worker said `Ready`: until its wasm has loaded and its handler is
+    /// in place, a message posted to it would be dropped.
     waiting: Rc<RefCell<Option<Vec<JsValue>>>>,
     _onmessage: Closure<dyn FnMut(MessageEvent)>,
     _onerror: Closure<dyn FnMut(web_sys::Event)>,
 }
 
 impl Engine {
-    /// Starts `worker.js` (beside `boot.js`) on the same wasm files the page loaded.
-    pub fn spawn(on_reply: impl Fn(Reply) + 'static) -> Result<Engine, String> {
+    /// Starts `worker.js` (beside `boot.js`) on the same wasm files the page loaded. Whatever it
+    /// posts, and an error that stops it, reach `on_message`.
+    pub fn spawn(on_message: impl Fn(FromWorker) + 'static) -> Result<Engine, String> {
         let boot = dom::document().get_element_by_id("motif-boot").ok_or("the page has no #motif-boot loader")?;
         let attribute = |name| boot.get_attribute(name).ok_or(format!("#motif-boot has no {name}"));
         let (src, js, wasm) = (attribute("src")?, attribute("data-js")?, attribute("data-wasm")?);
@@ -32,35 +34,54 @@ impl Engine {
         let options = WorkerOptions::new();
         options.set_type(WorkerType::Module);
         let worker = Worker::new_with_options(&url, &options).map_err(|e| dom::js_error(&e))?;
-        let on_reply = Rc::new(on_reply);
-        let replies = on_reply.clone();
+        let on_message = Rc::new(on_message);
+        let messages = on_message.clone();
         let waiting: Rc<RefCell<Option<Vec<JsValue>>>> = Rc::new(RefCell::new(Some(Vec::new())));
         let (queue, target) = (waiting.clone(), worker.clone());
         let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |event: MessageEvent| {
-            for request in queue.borrow_mut().take().unwrap_or_default() {
-                let _ = target.post_message(&request);
-            }
-            if let Some(reply) = Reply::from_js(event.data()) {
-                replies(reply);
+            let message = js::read::<FromWorker>("the engine", event.data()).unwrap_or_else(|failed| failed);
+            match message.reply {
+                Reply::Ready => {
+                    for request in queue.borrow_mut().take().unwrap_or_default() {
+                        let _ = target.post_message(&request);
+                    }
+                }
+                _ => messages(message),
             }
         });
+        // An uncaught error in the worker: a wasm trap (out of memory, or the abort after a
+        // panic), or a worker script that did not load. Either way the worker is done.
+        // A worker script that fails to load fires a plain `Event`, without a message.
         let onerror = Closure::<dyn FnMut(web_sys::Event)>::new(move |event: web_sys::Event| {
             let message = js_sys::Reflect::get(&event, &"message".into()).ok().and_then(|m| m.as_string());
-            on_reply(Reply::Failed {
-                message: format!("the engine worker failed: {}", message.unwrap_or_else(|| "no details".into())),
-            });
+            let message = message.filter(|m| !m.is_empty()).unwrap_or_else(|| "no details".into());
+            on_message(FromWorker::notice(Reply::Crashed { message }));
         });
         worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
         worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
         Ok(Engine { worker, waiting, _onmessage: onmessage, _onerror: onerror })
     }
 
-    pub fn send(&self, request: Request) {
+    /// Whether the worker got as far as reading messages (one that never did is not restarted).
+    pub fn started(&self) -> bool {
+        self.waiting.borrow().is_none()
+    }
+
+    pub fn send(&self, id: Id, request: Request) -> Result<(), String> {
+        let value = js::write(&ToWorker::new(id, request))?;
         match self.waiting.borrow_mut().as_mut() {
-            Some(queue) => queue.push(request.to_js()),
-            None => {
-                let _ = self.worker.post_message(&request.to_js());
-            }
+            Some(queue) => queue.push(value),
+            None => self.worker.post_message(&value).map_err(|e| dom::js_error(&e))?,
         }
+        Ok(())
+    }
+}
+
+impl Drop for Engine {
+    /// Stops the worker; events it had already queued find no handler.
+    fn drop(&mut self) {
+        self.worker.set_onmessage(None);
+        self.worker.set_onerror(None);
+        self.worker.terminate();
     }
 }

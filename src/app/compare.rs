@@ -1,8 +1,8 @@
 //! The Compare view: every length-changing method on the same clip and length, played side by side
 //! in the viewer, with the metric table under them (exportable as CSV).
 
-use super::protocol::CompareRow;
 use super::{App, Msg, clip, dom};
+use crate::protocol::CompareRow;
 use motif_bvh as bvh;
 use motif_methods::{self as methods, Method};
 use motif_metrics::{self as metrics, Metrics};
@@ -31,7 +31,7 @@ pub fn run(original: &Motion, frames: usize, seed: u64, gan: Option<(Motion, f64
         label: label.into(),
         bvh: bvh::write(&motion.to_bvh()),
         millis,
-        metrics: metrics::evaluate(original, motion),
+        metrics: metrics::evaluate(original, motion).values(),
     };
     let mut rows: Vec<CompareRow> = Method::ALL
         .into_iter()
@@ -56,7 +56,7 @@ impl Outcome {
                 let parsed = clip::read(&row.bvh).map_err(|e| format!("the engine wrote a bad {} file: {e}", row.name))?;
                 Ok(Row {
                     motion: Motion::from_bvh(&parsed),
-                    metrics: row.metrics,
+                    metrics: Metrics::from_values(row.metrics),
                     label: row.label,
                     name: row.name,
                     millis: row.millis,
@@ -90,7 +90,7 @@ fn csv(outcome: &Outcome) -> String {
 pub fn panel(app: &App, ctx: &Context<App>) -> Html {
     let Some(clip) = &app.clip else { return html! {} };
     let link = ctx.link();
-    let comparing = app.comparing;
+    let comparing = app.comparing();
     let Some(outcome) = &app.compare else {
         return html! {
             <section id="compare-panel" aria-label="Compare methods">

@@ -1,7 +1,7 @@
 //! The app's only door to the GAN: presets, a chunked trainer, and the trained model. Everything
 //! behind it is the `gan` module's public API; the UI sees plain numbers and motions.
 
-use super::plot;
+use crate::protocol::{Point, Status};
 use burn::prelude::Device;
 use motif_gan::{self as gan, Config, Preset, Trainer};
 use motif_motion::Motion;
@@ -22,20 +22,6 @@ fn config(preset: &str) -> Result<Config, String> {
     Preset::parse(preset).map(Config::preset).ok_or_else(|| format!("unknown preset `{preset}`"))
 }
 
-/// Where training stands, for the progress bar and the loss plot.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Status {
-    pub level: usize,
-    pub levels: usize,
-    pub iteration: usize,
-    pub iterations: usize,
-    pub fraction: f64,
-    pub eta_s: Option<f64>,
-    /// A new loss reading, when this chunk produced one.
-    pub loss: Option<plot::Point>,
-    pub done: bool,
-}
-
 pub struct TrainingRun {
     trainer: Trainer,
     clip: gan::clip::Prepared,
@@ -53,7 +39,7 @@ impl TrainingRun {
     /// One iteration: the smallest unit of work the trainer has.
     pub async fn step(&mut self) -> Result<Status, gan::TrainError> {
         let p = self.trainer.step(1).await?;
-        let loss = (p.losses != self.last_losses).then(|| plot::Point {
+        let loss = (p.losses != self.last_losses).then(|| Point {
             level: p.level.min(p.levels.saturating_sub(1)),
             reconstruction: p.losses.reconstruction,
             critic: -p.losses.critic,
@@ -105,7 +91,10 @@ impl TrainedModel {
         self.0.to_bytes()
     }
 
-    pub fn from_bytes(bytes: &[u8]) -> Result<TrainedModel, String> {
-        gan::clip::Model::from_bytes(bytes).map(TrainedModel).map_err(|e| e.to_string())
+    /// A model file, for `clip`: refused when it was trained on another skeleton.
+    pub fn load(bytes: &[u8], clip: &Motion) -> Result<TrainedModel, String> {
+        let model = gan::clip::Model::from_bytes(bytes).map_err(|e| e.to_string())?;
+        model.check_skeleton(&clip.skeleton)?;
+        Ok(TrainedModel(model))
     }
 }

@@ -3,7 +3,7 @@
 //!
 //! The page runs one yew component (`App`) and the canvas viewer's animation loop. Everything that
 //! touches the GAN runs in a worker started from the same wasm (`worker`), reached by messages
-//! (`client`, `protocol`), so training never blocks the page. Nothing here touches tensors.
+//! (`client`, `crate::protocol`), so training never blocks the page. Nothing here touches tensors.
 
 mod client;
 mod clip;
@@ -14,16 +14,16 @@ mod engine;
 mod length;
 mod panels;
 mod plot;
-mod protocol;
 mod share;
 mod stage;
 mod train;
 mod viewer;
 mod worker;
 
+use crate::protocol::waiting::{Incoming, Job, Waiting};
+use crate::protocol::{FromWorker, Id, Reply, Request};
 use clip::{Clip, Source};
 use motif_motion::length::{Length, Unit};
-use protocol::{Reply, Request};
 use std::cell::RefCell;
 use std::rc::Rc;
 use viewer::{Layout, Track, Viewer};
@@ -33,8 +33,8 @@ use yew::prelude::*;
 
 /// Starts the UI on a page, or the engine in the worker the page starts.
 pub fn start() {
-    std::panic::set_hook(Box::new(|info| web_sys::console::error_1(&info.to_string().into())));
     if web_sys::window().is_some() {
+        std::panic::set_hook(Box::new(|info| web_sys::console::error_1(&info.to_string().into())));
         yew::Renderer::<App>::new().render();
     } else {
         worker::start();
@@ -52,7 +52,7 @@ pub enum Msg {
     Preset(String),
     Train,
     Cancel,
-    Engine(Reply),
+    Engine(FromWorker),
     Seed(u64),
     Structure(usize),
     Generate,
@@ -66,12 +66,19 @@ pub enum Msg {
     CloseCompare,
 }
 
-/// The training panel's state (the model itself lives in the worker).
+/// The training panel's state (the model runs in the worker; the page keeps its file).
 pub enum Training {
     Idle,
-    Running { status: Option<engine::Status> },
+    Running { status: Option<crate::protocol::Status> },
     Trained { levels: usize, note: String },
     Failed(String),
+}
+
+/// The trained model as the page keeps it: its file, to save and to give to a restarted engine.
+struct Model {
+    bytes: Vec<u8>,
+    /// The request that made it in the engine now; none while it is being given back.
+    id: Option<Id>,
 }
 
 /// A generated clip and how it was made (for the file name and the share link).
@@ -94,6 +101,8 @@ pub struct App {
     plot: NodeRef,
     viewer: Option<Rc<RefCell<Viewer>>>,
     engine: Option<client::Engine>,
+    /// The requests whose answers the page still wants.
+    waiting: Waiting,
     /// What the worker says about its device, once it has looked.
     device: Option<String>,
     target: Length,
@@ -101,14 +110,15 @@ pub struct App {
     seed: u64,
     structure: usize,
     training: Training,
-    losses: Vec<plot::Point>,
+    model: Option<Model>,
+    /// A model file being loaded (name and bytes): it replaces `model` once the engine takes it.
+    offered: Option<(String, Vec<u8>)>,
+    losses: Vec<crate::protocol::Point>,
     result: Option<Resized>,
-    generating: bool,
     /// Settings changed while generating: generate again when that run ends.
     generate_again: bool,
     share_link: Option<String>,
     compare: Option<compare::Outcome>,
-    comparing: bool,
     /// A share link being reproduced: train and generate once the clip and device are ready.
     pending: Option<share::Link>,
     /// Keeps the page-wide keyboard listener alive.
@@ -123,38 +133,34 @@ impl Component for App {
         let link = ctx.link().clone();
         let keys = wasm_bindgen::closure::Closure::<dyn FnMut(KeyboardEvent)>::new(move |e| link.send_message(Msg::Key(e)));
         let _ = dom::document().add_event_listener_with_callback("keydown", keys.as_ref().unchecked_ref());
-        let link = ctx.link().clone();
-        let (engine, engine_error) = match client::Engine::spawn(move |reply| link.send_message(Msg::Engine(reply))) {
-            Ok(engine) => (Some(engine), None),
-            Err(error) => (None, Some(format!("The training engine could not start: {error}"))),
-        };
-
         let shared = share::Link::from_page();
         let mut app = App {
             clip: None,
-            error: engine_error,
+            error: None,
             loading: None,
             dragging: false,
             canvas: NodeRef::default(),
             plot: NodeRef::default(),
             viewer: None,
-            engine,
+            engine: None,
+            waiting: Waiting::default(),
             device: None,
             target: Length { unit: Unit::Ratio, value: 2.0 },
             preset: shared.preset.clone().filter(|p| motif_gan::Preset::parse(p).is_some()).unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),
             training: Training::Idle,
+            model: None,
+            offered: None,
             losses: Vec::new(),
             result: None,
-            generating: false,
             generate_again: false,
             share_link: None,
             compare: None,
-            comparing: false,
             pending: None,
             _keys: keys,
         };
+        app.start_engine(ctx);
         if let Some(frames) = shared.frames {
             app.target = Length { unit: Unit::Frames, value: frames as f64 };
         }
@@ -237,8 +243,8 @@ impl Component for App {
             Msg::Length(_) => return false,
             Msg::Preset(preset) => self.preset = preset,
             Msg::Train => self.start_training(),
-            Msg::Cancel => self.send(Request::Cancel),
-            Msg::Engine(reply) => self.engine_reply(reply),
+            Msg::Cancel => self.cancel_training(),
+            Msg::Engine(message) => self.engine_message(ctx, message),
             Msg::Seed(seed) => self.seed = seed,
             Msg::Structure(level) => {
                 self.structure = level;
@@ -254,13 +260,21 @@ impl Component for App {
                     self.report(dom::download(&name, "text/plain", result.text.as_bytes()));
                 }
             }
-            Msg::SaveModel => self.send(Request::SaveModel),
+            Msg::SaveModel => {
+                if let Some(model) = &self.model {
+                    let name = match &self.clip {
+                        Some(clip) => format!("{}-{}.motif-model", clip.source.stem(), self.preset),
+                        None => "model.motif-model".into(),
+                    };
+                    self.report(dom::download(&name, "application/octet-stream", &model.bytes));
+                }
+            }
             Msg::LoadModel(file) => {
                 let name = file.name();
                 ctx.link().send_future(async move { Msg::ModelFile(name, dom::file_bytes(&file).await) });
             }
             Msg::ModelFile(name, bytes) => match bytes {
-                Ok(bytes) => self.send(Request::LoadModel { bytes, name }),
+                Ok(bytes) => self.load_model(name, bytes),
                 Err(error) => self.error = Some(format!("{name}: {error}")),
             },
             Msg::Share => self.share_link = self.share().map(|link| link.url()),
@@ -316,9 +330,37 @@ impl Component for App {
 }
 
 impl App {
-    fn send(&self, request: Request) {
+    /// Starts the engine worker (again, after a crash): it looks for its device, and gets back the
+    /// model the page keeps.
+    fn start_engine(&mut self, ctx: &Context<Self>) {
+        // The old worker, if any, is stopped first.
+        self.engine = None;
+        self.device = None;
+        let link = ctx.link().clone();
+        match client::Engine::spawn(move |message| link.send_message(Msg::Engine(message))) {
+            Ok(engine) => self.engine = Some(engine),
+            Err(error) => {
+                self.error = Some(format!("The training engine could not start: {error}"));
+                return;
+            }
+        }
+        self.send(Job::Start, Request::Start);
+        let (Some(model), Some(clip)) = (&mut self.model, &self.clip) else { return };
+        model.id = None;
+        let request = Request::LoadModel { bytes: model.bytes.clone(), name: "the kept model".into(), bvh: clip.text.clone() };
+        self.send(Job::Model, request);
+    }
+
+    /// Sends a `job` request: the answer to the one before it, if any, is dropped from now on.
+    fn send(&mut self, job: Job, request: Request) {
+        let id = self.waiting.send(job);
+        self.post(id, request);
+    }
+
+    fn post(&mut self, id: Id, request: Request) {
         if let Some(engine) = &self.engine {
-            engine.send(request);
+            let sent = engine.send(id, request);
+            self.report(sent);
         }
     }
 
@@ -328,12 +370,44 @@ impl App {
         }
     }
 
-    fn engine_reply(&mut self, reply: Reply) {
+    /// Stops the running training early: it still answers with the levels trained so far, which
+    /// the page takes unless it has stopped waiting for them.
+    fn cancel_training(&mut self) {
+        if let (Training::Running { .. }, Some(training)) = (&self.training, self.waiting.id(Job::Model)) {
+            let id = self.waiting.issue();
+            self.post(id, Request::Cancel { training });
+        }
+    }
+
+    fn load_model(&mut self, name: String, bytes: Vec<u8>) {
+        let Some(clip) = &self.clip else { return };
+        let request = Request::LoadModel { bytes: bytes.clone(), name: name.clone(), bvh: clip.text.clone() };
+        // The file replaces a training under way.
+        self.cancel_training();
+        if matches!(self.training, Training::Running { .. }) {
+            self.training = Training::Idle;
+        }
+        self.send(Job::Model, request);
+        self.offered = Some((name, bytes));
+    }
+
+    fn engine_message(&mut self, ctx: &Context<Self>, message: FromWorker) {
+        match self.waiting.sort(message) {
+            Incoming::Answer { job, id, reply } => self.engine_reply(job, id, reply),
+            Incoming::Notice(Reply::Crashed { message }) => self.engine_crashed(ctx, message),
+            Incoming::Notice(Reply::Failed { message }) => self.error = Some(message),
+            Incoming::Notice(_) => self.error = Some("the engine sent an answer to no request".into()),
+            Incoming::Stale => {}
+        }
+    }
+
+    fn engine_reply(&mut self, job: Job, id: Id, reply: Reply) {
         match reply {
             Reply::Device { label } => {
                 self.device = Some(label);
                 self.resume_link();
             }
+            Reply::Moved { label } => self.device = Some(label),
             Reply::Progress(status) => {
                 if let Some(loss) = status.loss {
                     self.losses.push(loss);
@@ -342,15 +416,23 @@ impl App {
                     *shown = Some(status);
                 }
             }
-            Reply::Trained { levels, note } => {
-                self.structure = self.structure.min(levels.saturating_sub(1));
-                self.training = Training::Trained { levels, note };
-                // The first result comes without asking (and a share link's result, with its seed).
-                self.pending = None;
-                self.generate();
+            Reply::Trained { levels, note, bytes } => {
+                self.model = Some(Model { bytes, id: Some(id) });
+                self.trained(levels, note);
             }
+            Reply::Loaded { levels } => match self.offered.take() {
+                Some((name, bytes)) => {
+                    self.model = Some(Model { bytes, id: Some(id) });
+                    self.trained(levels, format!("loaded from {name}"));
+                }
+                // The kept model, back in a restarted engine.
+                None => {
+                    if let Some(model) = &mut self.model {
+                        model.id = Some(id);
+                    }
+                }
+            },
             Reply::Generated { bvh, seed, structure, millis } => {
-                self.generating = false;
                 match clip::read(&bvh) {
                     Ok(parsed) => {
                         let motion = motif_motion::Motion::from_bvh(&parsed);
@@ -364,32 +446,67 @@ impl App {
                     self.generate();
                 }
             }
-            Reply::Model { bytes } => {
-                let name = match &self.clip {
-                    Some(clip) => format!("{}-{}.motif-model", clip.source.stem(), self.preset),
-                    None => "model.motif-model".into(),
-                };
-                self.report(dom::download(&name, "application/octet-stream", &bytes));
-            }
             Reply::Compared { frames, rows } => {
-                self.comparing = false;
                 match compare::Outcome::from_rows(frames, rows) {
                     Ok(outcome) => self.compare = Some(outcome),
                     Err(error) => self.error = Some(error),
                 }
                 self.show(false);
             }
-            Reply::Failed { message } => {
-                self.pending = None;
-                self.generating = false;
-                self.comparing = false;
-                match self.training {
-                    // A model stays usable after a failed generation or save.
-                    Training::Trained { .. } => self.error = Some(message),
-                    _ => self.training = Training::Failed(message),
-                }
-            }
+            Reply::Failed { message } => self.failed(job, message),
+            Reply::Ready | Reply::Crashed { .. } => self.error = Some(format!("the engine answered request {id} out of turn")),
         }
+    }
+
+    /// A model is ready, trained or loaded: the first result comes without asking (and a share
+    /// link's result, with its seed).
+    fn trained(&mut self, levels: usize, note: String) {
+        self.structure = self.structure.min(levels.saturating_sub(1));
+        self.training = Training::Trained { levels, note };
+        self.pending = None;
+        // A result still coming from the model before is not this model's.
+        self.forget_generation();
+        self.generate();
+    }
+
+    fn failed(&mut self, job: Job, message: String) {
+        self.pending = None;
+        match job {
+            // A refused file leaves the model before it in place.
+            Job::Model if self.offered.take().is_some() => self.error = Some(message),
+            Job::Model => {
+                self.model = None;
+                self.training = Training::Failed(message);
+            }
+            Job::Generate => {
+                self.generate_again = false;
+                self.error = Some(message);
+            }
+            Job::Start | Job::Compare => self.error = Some(message),
+        }
+    }
+
+    /// The worker stopped (a panic, or out of memory): a new one starts, and gets the model back.
+    fn engine_crashed(&mut self, ctx: &Context<Self>, message: String) {
+        // One that never read a message would fail the same way again.
+        if !self.engine.as_ref().is_some_and(client::Engine::started) {
+            self.engine = None;
+            self.error = Some(format!("The training engine could not start: {message}"));
+            return;
+        }
+        self.waiting.forget_all();
+        self.generate_again = false;
+        self.offered = None;
+        self.pending = None;
+        if matches!(self.training, Training::Running { .. }) {
+            self.training = Training::Failed("the engine stopped during training".into());
+        }
+        let kept = if self.model.is_some() { "the clip and the trained model are kept" } else { "the clip is kept" };
+        self.error = Some(format!(
+            "The engine stopped ({message}) and was restarted: {kept}. If it stops again, try a shorter length \
+             or a faster preset: it may have run out of memory."
+        ));
+        self.start_engine(ctx);
     }
 
     /// Puts the clip, and the result or the comparison, in the viewer.
@@ -406,9 +523,13 @@ impl App {
 
     /// A new clip: what was trained on the old one no longer applies.
     fn reset_results(&mut self) {
-        if matches!(self.training, Training::Running { .. }) {
-            self.send(Request::Cancel);
-        }
+        self.cancel_training();
+        // Answers to what was asked for the old clip are dropped when they come.
+        self.waiting.forget(Job::Model);
+        self.waiting.forget(Job::Compare);
+        self.forget_generation();
+        self.model = None;
+        self.offered = None;
         self.training = Training::Idle;
         self.losses.clear();
         self.result = None;
@@ -433,7 +554,11 @@ impl App {
         if matches!(self.training, Training::Running { .. }) || self.device.is_none() {
             return;
         }
-        self.send(Request::Train { bvh: clip.text.clone(), preset: self.preset.clone() });
+        let request = Request::Train { bvh: clip.text.clone(), preset: self.preset.clone() };
+        self.send(Job::Model, request);
+        self.forget_generation();
+        self.model = None;
+        self.offered = None;
         self.training = Training::Running { status: None };
         self.losses.clear();
         self.result = None;
@@ -442,13 +567,29 @@ impl App {
     }
 
     fn generate(&mut self) {
-        let (Training::Trained { .. }, Some(frames)) = (&self.training, self.target_frames()) else { return };
-        if self.generating {
+        let model = self.model.as_ref().and_then(|m| m.id);
+        let (Training::Trained { .. }, Some(model), Some(frames)) = (&self.training, model, self.target_frames()) else {
+            return;
+        };
+        if self.generating() {
             self.generate_again = true;
             return;
         }
-        self.generating = true;
-        self.send(Request::Generate { frames, seed: self.seed, structure: self.structure });
+        self.send(Job::Generate, Request::Generate { model, frames, seed: self.seed, structure: self.structure });
+    }
+
+    /// Stops waiting for the result being generated, and for the one asked for after it.
+    fn forget_generation(&mut self) {
+        self.waiting.forget(Job::Generate);
+        self.generate_again = false;
+    }
+
+    pub fn generating(&self) -> bool {
+        self.waiting.is_waiting(Job::Generate)
+    }
+
+    pub fn comparing(&self) -> bool {
+        self.waiting.is_waiting(Job::Compare)
     }
 
     /// `<input>-<frames>f-seed<seed>.bvh`.
@@ -472,13 +613,13 @@ impl App {
 
     fn start_compare(&mut self) {
         let (Some(clip), Some(frames)) = (&self.clip, self.target_frames()) else { return };
-        if self.comparing {
+        if self.comparing() {
             return;
         }
-        self.comparing = true;
         // The GAN's row is its current result, when that has the requested length.
         let gan = self.result.as_ref().filter(|r| r.motion.frames() == frames).map(|r| (r.text.clone(), r.millis));
-        self.send(Request::Compare { bvh: clip.text.clone(), frames, seed: self.seed, gan });
+        let request = Request::Compare { bvh: clip.text.clone(), frames, seed: self.seed, gan };
+        self.send(Job::Compare, request);
     }
 
     fn key(&mut self, ctx: &Context<Self>, event: KeyboardEvent) -> bool {

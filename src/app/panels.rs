@@ -160,9 +160,9 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
         <section id="result-panel" aria-label="Result">
             <h2>{"Result"}</h2>
             <div class="row">
-                <button class="primary" id="generate" onclick={link.callback(|_| Msg::Generate)} disabled={app.generating}
+                <button class="primary" id="generate" onclick={link.callback(|_| Msg::Generate)} disabled={app.generating()}
                     title="Generate at the target length (g)">{"Generate"}</button>
-                <button id="variation" onclick={link.callback(|_| Msg::NewVariation)} disabled={app.generating}
+                <button id="variation" onclick={link.callback(|_| Msg::NewVariation)} disabled={app.generating()}
                     title="Generate with a new seed (n)">{"New variation"}</button>
                 <label for="seed">{"Seed"}</label>
                 <input type="number" id="seed" min="0" step="1" value={app.seed.to_string()} oninput={onseed}/>

@@ -1,17 +1,9 @@
 //! The live loss plot: reconstruction and critic losses per level, log scale, on a small canvas.
 
 use super::dom;
+use crate::protocol::Point;
 use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
-
-/// One loss reading during training.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Point {
-    pub level: usize,
-    pub reconstruction: f32,
-    /// The critic's Wasserstein estimate (its loss, sign flipped), which falls as G improves.
-    pub critic: f32,
-}
 
 pub fn draw(canvas: &HtmlCanvasElement, points: &[Point], levels: usize) {
     let ratio = dom::window().device_pixel_ratio();

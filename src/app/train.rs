@@ -3,7 +3,8 @@
 
 use super::compute::Compute;
 use super::dom;
-use super::engine::{Status, TrainedModel, TrainingRun};
+use super::engine::{TrainedModel, TrainingRun};
+use crate::protocol::Status;
 use motif_gan::TrainError;
 use motif_motion::Motion;
 use std::cell::Cell;

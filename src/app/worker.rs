@@ -5,42 +5,59 @@
 
 use super::compute::{self, Compute};
 use super::engine::TrainedModel;
-use super::protocol::{Reply, Request};
 use super::{compare, dom, train};
+use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, js};
 use motif_bvh as bvh;
 use motif_motion::Motion;
 use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
 use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::closure::Closure;
 use wasm_bindgen_futures::spawn_local;
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
-#[derive(Default)]
+/// The device, or the `Start` requests waiting until it is found.
+enum Device {
+    Looking(Vec<Id>),
+    Found(Compute),
+}
+
 struct State {
-    compute: Option<Compute>,
-    model: Option<Rc<TrainedModel>>,
-    cancel: Rc<Cell<bool>>,
+    device: Device,
+    /// The model, and the id of the request that made it: `Generate` names the model it wants.
+    model: Option<(Id, Rc<TrainedModel>)>,
+    /// The cancel flag of each training still running.
+    trainings: HashMap<Id, Rc<Cell<bool>>>,
 }
 
 type Shared = Rc<RefCell<State>>;
 
 /// Installs the message handler and looks for WebGPU; called by `app::start` in a worker.
 pub fn start() {
-    let state = Shared::default();
+    // A panic leaves the module unusable: the page hears why, and starts another worker.
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&info.to_string().into());
+        post(&FromWorker::notice(Reply::Crashed { message: info.to_string() }));
+    }));
+    let state = Shared::new(RefCell::new(State { device: Device::Looking(Vec::new()), model: None, trainings: HashMap::new() }));
     let handler = state.clone();
     let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |event: MessageEvent| {
-        if let Some(request) = Request::from_js(event.data()) {
-            handle(&handler, request);
+        match js::read::<ToWorker>("the page", event.data()) {
+            Ok(message) => handle(&handler, message.id, message.request),
+            Err(failed) => post(&failed),
         }
     });
     scope().set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
     // The handler lives as long as the worker.
     onmessage.forget();
+    post(&FromWorker::notice(Reply::Ready));
     spawn_local(async move {
         let compute = compute::acquire().await;
-        post(Reply::Device { label: compute.label.clone() });
-        state.borrow_mut().compute = Some(compute);
+        let found = std::mem::replace(&mut state.borrow_mut().device, Device::Found(compute.clone()));
+        if let Device::Looking(waiting) = found {
+            waiting.into_iter().for_each(|id| answer(id, Reply::Device { label: compute.label.clone() }));
+        }
     });
 }
 
@@ -48,87 +65,111 @@ fn scope() -> DedicatedWorkerGlobalScope {
     js_sys::global().unchecked_into()
 }
 
-fn post(reply: Reply) {
-    let _ = scope().post_message(&reply.to_js());
+fn post(message: &FromWorker) {
+    // A reply that cannot be written crosses as the sentence that says so, which can.
+    let value = js::write(message).or_else(|error| {
+        js::write(&FromWorker { version: message.version, id: message.id, reply: Reply::Failed { message: error } })
+    });
+    if let Ok(value) = value {
+        let _ = scope().post_message(&value);
+    }
 }
 
-fn fail(message: String) {
-    post(Reply::Failed { message });
+fn answer(id: Id, reply: Reply) {
+    post(&FromWorker::answer(id, reply));
 }
 
-fn handle(state: &Shared, request: Request) {
+fn fail(id: Id, message: String) {
+    answer(id, Reply::Failed { message });
+}
+
+/// The clip a request names, as the engines take it: without a T-pose reference frame.
+fn clip(text: &str) -> Result<Motion, String> {
+    super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh).without_reference_pose())
+}
+
+fn found(state: &Shared) -> Option<Compute> {
+    match &state.borrow().device {
+        Device::Found(compute) => Some(compute.clone()),
+        Device::Looking(_) => None,
+    }
+}
+
+fn handle(state: &Shared, id: Id, request: Request) {
     match request {
+        Request::Start => match &mut state.borrow_mut().device {
+            Device::Looking(waiting) => waiting.push(id),
+            Device::Found(compute) => answer(id, Reply::Device { label: compute.label.clone() }),
+        },
         Request::Train { bvh, preset } => {
-            let Some(compute) = state.borrow().compute.clone() else {
-                return fail("the engine is still looking for a device".into());
+            let Some(compute) = found(state) else {
+                return fail(id, "the engine is still looking for a device".into());
             };
-            let motion = match super::clip::read(&bvh) {
-                Ok(bvh) => Motion::from_bvh(&bvh).without_reference_pose(),
-                Err(error) => return fail(error),
+            let motion = match clip(&bvh) {
+                Ok(motion) => motion,
+                Err(error) => return fail(id, error),
             };
             let cancel = Rc::new(Cell::new(false));
-            state.borrow_mut().cancel = cancel.clone();
+            state.borrow_mut().trainings.insert(id, cancel.clone());
             let state = state.clone();
             spawn_local(async move {
                 let report = |event| match event {
-                    train::Event::Progress(status) => post(Reply::Progress(status)),
+                    train::Event::Progress(status) => answer(id, Reply::Progress(status)),
                     train::Event::Moved(cpu) => {
-                        post(Reply::Device { label: cpu.label.clone() });
-                        state.borrow_mut().compute = Some(cpu);
+                        answer(id, Reply::Moved { label: cpu.label.clone() });
+                        state.borrow_mut().device = Device::Found(cpu);
                     }
                 };
-                match train::run(&motion, &preset, &compute, &cancel, report).await {
+                let outcome = train::run(&motion, &preset, &compute, &cancel, report).await;
+                state.borrow_mut().trainings.remove(&id);
+                match outcome {
                     Ok(finished) => {
-                        post(Reply::Trained { levels: finished.model.levels(), note: finished.note });
-                        state.borrow_mut().model = Some(Rc::new(finished.model));
+                        let (levels, bytes) = (finished.model.levels(), finished.model.to_bytes());
+                        answer(id, Reply::Trained { levels, note: finished.note, bytes });
+                        state.borrow_mut().model = Some((id, Rc::new(finished.model)));
                     }
-                    Err(message) => fail(message),
+                    Err(message) => fail(id, message),
                 }
             });
         }
-        Request::Cancel => state.borrow().cancel.set(true),
-        Request::Generate { frames, seed, structure } => {
-            let (model, compute) = {
-                let state = state.borrow();
-                (state.model.clone(), state.compute.clone())
-            };
-            let (Some(model), Some(compute)) = (model, compute) else {
-                return fail("no trained model to generate from".into());
+        // A training that has ended already has nothing to stop.
+        Request::Cancel { training } => {
+            if let Some(cancel) = state.borrow().trainings.get(&training) {
+                cancel.set(true);
+            }
+        }
+        Request::Generate { model, frames, seed, structure } => {
+            let held = state.borrow().model.clone().filter(|(made_by, _)| *made_by == model);
+            let (Some((_, model)), Some(compute)) = (held, found(state)) else {
+                return fail(id, "the engine no longer holds that model: train or load it again".into());
             };
             spawn_local(async move {
                 let start = dom::now_ms();
                 match model.generate(&compute.device, frames, seed, structure).await {
-                    Ok(motion) => post(Reply::Generated {
-                        bvh: bvh::write(&motion.to_bvh()),
-                        seed,
-                        structure,
-                        millis: dom::now_ms() - start,
-                    }),
-                    Err(message) => fail(message),
+                    Ok(motion) => answer(
+                        id,
+                        Reply::Generated { bvh: bvh::write(&motion.to_bvh()), seed, structure, millis: dom::now_ms() - start },
+                    ),
+                    Err(message) => fail(id, message),
                 }
             });
         }
-        Request::SaveModel => match &state.borrow().model {
-            Some(model) => post(Reply::Model { bytes: model.to_bytes() }),
-            None => fail("no trained model to save".into()),
-        },
         Request::Compare { bvh, frames, seed, gan } => {
-            let read = |text: &str| super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh).without_reference_pose());
-            let gan = match gan.map(|(text, millis)| read(&text).map(|motion| (motion, millis))).transpose() {
+            let gan = match gan.map(|(text, millis)| clip(&text).map(|motion| (motion, millis))).transpose() {
                 Ok(gan) => gan,
-                Err(error) => return fail(format!("the GAN's result: {error}")),
+                Err(error) => return fail(id, format!("the GAN's result: {error}")),
             };
-            match read(&bvh) {
-                Ok(original) => post(Reply::Compared { frames, rows: compare::run(&original, frames, seed, gan) }),
-                Err(error) => fail(error),
+            match clip(&bvh) {
+                Ok(original) => answer(id, Reply::Compared { frames, rows: compare::run(&original, frames, seed, gan) }),
+                Err(error) => fail(id, error),
             }
         }
-        Request::LoadModel { bytes, name } => match TrainedModel::from_bytes(&bytes) {
+        Request::LoadModel { bytes, name, bvh } => match clip(&bvh).and_then(|motion| TrainedModel::load(&bytes, &motion)) {
             Ok(model) => {
-                post(Reply::Trained { levels: model.levels(), note: format!("loaded from {name}") });
-                state.borrow_mut().model = Some(Rc::new(model));
+                answer(id, Reply::Loaded { levels: model.levels() });
+                state.borrow_mut().model = Some((id, Rc::new(model)));
             }
-            Err(message) => fail(format!("{name}: {message}")),
+            Err(message) => fail(id, format!("{name}: {message}")),
         },
     }
 }

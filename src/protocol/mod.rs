@@ -1,0 +1,350 @@
+//! The messages between the web page and its engine worker: Rust types that serde writes as plain
+//! JS objects (serde-wasm-bindgen, `js`) in the app and as JSON in the native tests.
+//!
+//! Every request carries the protocol version and an id; every reply carries the version and the
+//! id of the request it answers, so that the page can drop answers it no longer waits for
+//! (`waiting`). Motions cross as BVH text: the worker writes the file the user downloads, so what
+//! is shown, downloaded and shared is the same text. Model files cross as bytes (a `Uint8Array`).
+
+#[cfg(target_arch = "wasm32")]
+pub mod js;
+pub mod waiting;
+
+use serde::{Deserialize, Serialize};
+use std::fmt::Display;
+
+/// Changes whenever a message changes shape.
+pub const VERSION: u32 = 1;
+
+/// A request's number: the page counts up from 1, across engine restarts.
+pub type Id = u32;
+
+/// Page → worker.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ToWorker {
+    pub version: u32,
+    pub id: Id,
+    pub request: Request,
+}
+
+/// Worker → page.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FromWorker {
+    pub version: u32,
+    /// The request this answers; none for the worker's own notices (`Ready`, `Crashed`, and
+    /// messages it could not read far enough to find an id in).
+    pub id: Option<Id>,
+    pub reply: Reply,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Request {
+    /// Say where training runs (answered by `Device` once the worker has looked for WebGPU).
+    Start,
+    Train {
+        bvh: String,
+        preset: String,
+    },
+    /// Stop the training `training` early: it answers with the levels trained so far.
+    Cancel {
+        training: Id,
+    },
+    /// Generate from the model that the request `model` (a training or a load) made.
+    Generate {
+        model: Id,
+        frames: usize,
+        #[serde(with = "exact")]
+        seed: u64,
+        structure: usize,
+    },
+    /// A model file, for the clip `bvh`: refused when it was trained on another skeleton.
+    LoadModel {
+        #[serde(with = "serde_bytes")]
+        bytes: Vec<u8>,
+        name: String,
+        bvh: String,
+    },
+    /// Every method on `bvh` at `frames`; the GAN's current result (BVH, generation ms) joins.
+    Compare {
+        bvh: String,
+        frames: usize,
+        #[serde(with = "exact")]
+        seed: u64,
+        gan: Option<(String, f64)>,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Reply {
+    /// The worker's handler is in place: what the page posts from now on is read.
+    Ready,
+    /// Where training runs.
+    Device {
+        label: String,
+    },
+    /// The GPU was lost: the training goes on on this device.
+    Moved {
+        label: String,
+    },
+    Progress(Status),
+    /// A training ended, finished or cancelled; the page keeps the model file (to save it, and to
+    /// give it back to a restarted worker).
+    Trained {
+        levels: usize,
+        note: String,
+        #[serde(with = "serde_bytes")]
+        bytes: Vec<u8>,
+    },
+    /// A model file was loaded.
+    Loaded {
+        levels: usize,
+    },
+    Generated {
+        bvh: String,
+        #[serde(with = "exact")]
+        seed: u64,
+        structure: usize,
+        millis: f64,
+    },
+    Compared {
+        frames: usize,
+        rows: Vec<CompareRow>,
+    },
+    /// The request could not be done, or read: a sentence for the page.
+    Failed {
+        message: String,
+    },
+    /// The worker panicked, or stopped: it cannot go on.
+    Crashed {
+        message: String,
+    },
+}
+
+/// Where training stands, for the progress bar and the loss plot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Status {
+    pub level: usize,
+    pub levels: usize,
+    pub iteration: usize,
+    pub iterations: usize,
+    pub fraction: f64,
+    pub eta_s: Option<f64>,
+    /// A new loss reading, when this chunk produced one.
+    pub loss: Option<Point>,
+    pub done: bool,
+}
+
+/// One loss reading during training.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    pub level: usize,
+    pub reconstruction: f32,
+    /// The critic's Wasserstein estimate (its loss, sign flipped), which falls as G improves.
+    pub critic: f32,
+}
+
+/// One method's row of the Compare table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompareRow {
+    pub name: String,
+    pub label: String,
+    pub bvh: String,
+    pub millis: f64,
+    /// `Metrics::values`: `None` where a clip is too short for a window.
+    pub metrics: [Option<f64>; 7],
+}
+
+impl ToWorker {
+    pub fn new(id: Id, request: Request) -> ToWorker {
+        ToWorker { version: VERSION, id, request }
+    }
+}
+
+impl FromWorker {
+    pub fn answer(id: Id, reply: Reply) -> FromWorker {
+        FromWorker { version: VERSION, id: Some(id), reply }
+    }
+
+    pub fn notice(reply: Reply) -> FromWorker {
+        FromWorker { version: VERSION, id: None, reply }
+    }
+
+    fn failed(id: Option<Id>, message: String) -> FromWorker {
+        FromWorker { version: VERSION, id, reply: Reply::Failed { message } }
+    }
+}
+
+impl Reply {
+    /// Whether the request answered is over: progress and a change of device come while it runs.
+    pub fn ends_request(&self) -> bool {
+        !matches!(self, Reply::Progress(_) | Reply::Moved { .. })
+    }
+}
+
+/// What every message starts with, read before the rest: a message from another version is
+/// refused as such (not as malformed), and a malformed one is answered under its id.
+#[derive(Deserialize)]
+pub struct Header {
+    pub version: u32,
+    pub id: Option<Id>,
+}
+
+/// Reads a message that `sender` posted: `header` and `body` read it as a [`Header`] and as `T`
+/// (with serde-wasm-bindgen, or JSON in tests). A message that cannot be read becomes the failure
+/// to pass on, under its id when it has one.
+pub fn open<T, E: Display>(
+    sender: &str,
+    header: Result<Header, E>,
+    body: impl FnOnce() -> Result<T, E>,
+) -> Result<T, FromWorker> {
+    let header =
+        header.map_err(|e| FromWorker::failed(None, format!("{sender} posted a message without a version and id ({e})")))?;
+    if header.version != VERSION {
+        let message = format!(
+            "{sender} speaks version {} of the engine protocol, this side version {VERSION}: reload the page",
+            header.version
+        );
+        return Err(FromWorker::failed(header.id, message));
+    }
+    body().map_err(|e| FromWorker::failed(header.id, format!("{sender} posted a message that cannot be read ({e})")))
+}
+
+/// Seeds cross as decimal text: a JS number holds integers exactly only up to 2^53.
+mod exact {
+    use serde::{Deserialize, Deserializer, Serializer, de::Error};
+
+    pub fn serialize<S: Serializer>(value: &u64, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(value)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        text.parse().map_err(|_| D::Error::custom(format!("seed `{text}` is not a whole number from 0 to 2^64 - 1")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::{Value, json};
+
+    /// What the other side reads: the message written and read back as JSON.
+    fn cross<T: Serialize + serde::de::DeserializeOwned>(sender: &str, message: &T) -> Result<T, FromWorker> {
+        read(sender, serde_json::to_value(message).unwrap())
+    }
+
+    fn read<T: serde::de::DeserializeOwned>(sender: &str, value: Value) -> Result<T, FromWorker> {
+        open(sender, serde_json::from_value::<Header>(value.clone()), || serde_json::from_value::<T>(value))
+    }
+
+    #[test]
+    fn seeds_cross_exactly_as_text() {
+        for seed in [0, 1, (1 << 53) + 1, u64::MAX] {
+            let request = ToWorker::new(7, Request::Generate { model: 3, frames: 120, seed, structure: 2 });
+            let value = serde_json::to_value(&request).unwrap();
+            assert_eq!(value["request"]["seed"], json!(seed.to_string()), "a string, never a JS number");
+            assert_eq!(cross("the page", &request), Ok(request));
+            let reply = FromWorker::answer(7, Reply::Generated { bvh: "HIERARCHY".into(), seed, structure: 2, millis: 1.5 });
+            assert_eq!(cross("the engine", &reply), Ok(reply));
+        }
+        // 2^53 + 1 as a number has already lost its last bit: refused, not rounded.
+        let number = json!({ "version": VERSION, "id": 1, "request": { "kind": "generate", "model": 1, "frames": 9,
+            "seed": 9007199254740993_u64, "structure": 0 } });
+        assert!(read::<ToWorker>("the page", number).is_err());
+        let negative = json!({ "version": VERSION, "id": 2, "request": { "kind": "compare", "bvh": "", "frames": 9,
+            "seed": "-1", "gan": null } });
+        let failed = read::<ToWorker>("the page", negative).unwrap_err();
+        assert_eq!(failed.id, Some(2));
+        assert!(matches!(&failed.reply, Reply::Failed { message } if message.contains("seed `-1`")), "{failed:?}");
+    }
+
+    /// A progress report halfway through a level, with a loss reading.
+    pub(super) fn progress() -> Reply {
+        Reply::Progress(Status {
+            level: 1,
+            levels: 4,
+            iteration: 30,
+            iterations: 200,
+            fraction: 0.3,
+            eta_s: None,
+            loss: Some(Point { level: 1, reconstruction: 0.25, critic: -1.5 }),
+            done: false,
+        })
+    }
+
+    #[test]
+    fn every_message_round_trips() {
+        let row = CompareRow {
+            name: "gan".into(),
+            label: "Pyramid GAN".into(),
+            bvh: "HIERARCHY".into(),
+            millis: 12.0,
+            metrics: [Some(0.5), None, Some(1.0), None, None, Some(-2.0), Some(3.0)],
+        };
+        let requests = [
+            Request::Start,
+            Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into() },
+            Request::Cancel { training: 4 },
+            Request::LoadModel { bytes: vec![0, 1, 255], name: "a.motif-model".into(), bvh: "HIERARCHY".into() },
+            Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(("MOTION".into(), 3.5)) },
+            Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: None },
+        ];
+        for (id, request) in (1..).zip(requests) {
+            let message = ToWorker::new(id, request);
+            assert_eq!(cross("the page", &message), Ok(message));
+        }
+        let replies = [
+            Reply::Ready,
+            Reply::Device { label: "CPU".into() },
+            Reply::Moved { label: "CPU".into() },
+            progress(),
+            Reply::Trained { levels: 3, note: "trained".into(), bytes: vec![7; 5] },
+            Reply::Loaded { levels: 3 },
+            Reply::Compared { frames: 9, rows: vec![row] },
+            Reply::Failed { message: "no".into() },
+            Reply::Crashed { message: "panicked".into() },
+        ];
+        for reply in replies {
+            let message = FromWorker::answer(3, reply);
+            assert_eq!(cross("the engine", &message), Ok(message));
+        }
+    }
+
+    #[test]
+    fn an_unreadable_message_becomes_a_sentence_under_its_id() {
+        let unknown = json!({ "version": VERSION, "id": 5, "request": { "kind": "dance" } });
+        let failed = read::<ToWorker>("the page", unknown).unwrap_err();
+        assert_eq!(failed.id, Some(5));
+        let Reply::Failed { message } = &failed.reply else { panic!("{failed:?}") };
+        assert!(message.starts_with("the page posted a message that cannot be read (unknown variant `dance`"), "{message}");
+
+        let missing = json!({ "version": VERSION, "id": 6, "request": { "kind": "train", "bvh": "HIERARCHY" } });
+        assert!(matches!(read::<ToWorker>("the page", missing), Err(FromWorker { id: Some(6), .. })));
+
+        // No id to answer under: the page shows it as the worker's own notice.
+        let failed = read::<ToWorker>("the page", json!("hello")).unwrap_err();
+        assert_eq!(failed.id, None);
+        assert!(matches!(&failed.reply, Reply::Failed { message } if message.contains("without a version and id")));
+    }
+
+    #[test]
+    fn another_version_is_refused_as_such() {
+        let newer = json!({ "version": VERSION + 1, "id": null, "reply": { "kind": "ready", "extra": [] } });
+        let failed = read::<FromWorker>("the engine", newer).unwrap_err();
+        let expected = format!(
+            "the engine speaks version {} of the engine protocol, this side version {VERSION}: reload the page",
+            VERSION + 1
+        );
+        assert_eq!(failed, FromWorker::failed(None, expected));
+    }
+
+    #[test]
+    fn only_progress_and_a_change_of_device_leave_a_request_open() {
+        assert!(!progress().ends_request());
+        assert!(!Reply::Moved { label: "CPU".into() }.ends_request());
+        assert!(Reply::Loaded { levels: 1 }.ends_request());
+        assert!(Reply::Failed { message: String::new() }.ends_request());
+    }
+}
