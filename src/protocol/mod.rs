@@ -281,7 +281,7 @@ mod tests {
             label: "Pyramid GAN".into(),
             bvh: "HIERARCHY".into(),
             millis: 12.0,
-            metrics: [Some(0.5), None, Some(1.0), None, None, Some(-2.0), Some(3.0)],
+            metrics: [Some(0.5), None, Some(1.0), Some(-0.25), Some(0.5), None, None, Some(-2.0), Some(3.0)],
         };
         let requests = [
             Request::Start,
