@@ -12,7 +12,7 @@ function refuse(problem, advice) {
   title.textContent = 'Motif could not start';
   const line = document.createElement('p');
   line.id = 'boot-error';
-  line.textContent = `${problem}. ${advice}`;
+  line.textContent = `${problem}. ${advice}.`;
   box.append(title, line);
   document.body.append(box);
 }
