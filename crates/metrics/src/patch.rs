@@ -42,12 +42,13 @@ pub fn patch_scores(original: &[f32], result: &[f32], channels: usize) -> PatchS
         *c = c.sqrt();
     }
     let nearest = nearest_windows(&cost, rows, cols);
+    let starts: Option<Vec<usize>> = nearest.as_ref().map(|n| n.iter().map(|&(start, _)| start).collect());
     PatchScores {
         coverage: coverage(&cost, rows, cols),
         global_diversity: global_diversity(&cost, rows, cols),
-        local_diversity: local_diversity(&cost, rows, cols),
-        order: nearest.as_deref().and_then(rank_correlation),
-        ends: nearest.as_deref().map(|n| ends_copied(n, cols - LOCAL_WINDOW)),
+        local_diversity: nearest.as_deref().and_then(local_diversity),
+        order: starts.as_deref().and_then(rank_correlation),
+        ends: starts.as_deref().map(|n| ends_copied(n, cols - LOCAL_WINDOW)),
     }
 }
 
@@ -75,23 +76,16 @@ fn coverage(cost: &[f32], rows: usize, cols: usize) -> Option<f64> {
     Some(covered as f64 / count as f64)
 }
 
-fn local_diversity(cost: &[f32], rows: usize, cols: usize) -> Option<f64> {
-    let w = LOCAL_WINDOW;
-    let count = window_count(rows, w);
-    if count == 0 || cols < w {
-        return None;
-    }
-    let sums = window_sums(cost, rows, cols, w);
-    let total: f64 = sums
-        .chunks_exact(cols - w + 1)
-        .take(count)
-        .map(|row| row.iter().copied().fold(f32::INFINITY, f32::min) as f64 / w as f64)
-        .sum();
-    Some(total / count as f64)
+/// Mean over the result's windows (GANimator's count) of each one's nearest window cost per frame.
+fn local_diversity(nearest: &[(usize, f32)]) -> Option<f64> {
+    let count = window_count(nearest.len() + LOCAL_WINDOW - 1, LOCAL_WINDOW);
+    let total: f64 = nearest[..count].iter().map(|&(_, sum)| sum as f64 / LOCAL_WINDOW as f64).sum();
+    (count > 0).then(|| total / count as f64)
 }
 
-/// For each result window of `LOCAL_WINDOW` frames, the start of its nearest original window.
-fn nearest_windows(cost: &[f32], rows: usize, cols: usize) -> Option<Vec<usize>> {
+/// For each result window of `LOCAL_WINDOW` frames, the start of its nearest original window and
+/// their cost (summed over the window).
+fn nearest_windows(cost: &[f32], rows: usize, cols: usize) -> Option<Vec<(usize, f32)>> {
     let w = LOCAL_WINDOW;
     if rows < w || cols < w {
         return None;
@@ -99,7 +93,7 @@ fn nearest_windows(cost: &[f32], rows: usize, cols: usize) -> Option<Vec<usize>>
     let sums = window_sums(cost, rows, cols, w);
     let nearest = sums
         .chunks_exact(cols - w + 1)
-        .map(|row| row.iter().enumerate().fold((0, f32::INFINITY), |best, (j, &s)| if s < best.1 { (j, s) } else { best }).0)
+        .map(|row| row.iter().enumerate().fold((0, f32::INFINITY), |best, (j, &s)| if s < best.1 { (j, s) } else { best }))
         .collect();
     Some(nearest)
 }
@@ -258,7 +252,7 @@ mod tests {
         let local: f64 =
             (0..rows - w).map(|i| (0..=cols - w).map(|k| window(i, k, w)).fold(f64::INFINITY, f64::min)).sum::<f64>()
                 / (rows - w) as f64;
-        assert!((local_diversity(&cost, rows, cols).unwrap() - local).abs() < 1e-5);
+        assert!((local_diversity(&nearest_windows(&cost, rows, cols).unwrap()).unwrap() - local).abs() < 1e-5);
     }
 
     /// A `frames × 1` signal of distinct values, so each window has one exact match.
