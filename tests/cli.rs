@@ -170,7 +170,9 @@ fn filmstrip_draws_one_row_per_clip() {
 
 /// Runs `motif` on a 40-frame clip (`{}` in `args` is its path); the one-line error it must fail with.
 fn refusal(args: &[&str]) -> String {
-    let path = scratch("bounded.bvh");
+    // One file per call: tests run in parallel, and a rewrite would be read half-written.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let path = scratch(&format!("bounded-{}.bvh", CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)));
     std::fs::write(&path, swinging(40)).unwrap();
     let args: Vec<&str> = args.iter().map(|a| if *a == "{}" { path.to_str().unwrap() } else { a }).collect();
     let out = motif(&args);

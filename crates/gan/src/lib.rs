@@ -38,6 +38,7 @@ pub mod nets;
 pub mod penalty;
 pub mod pyramid;
 pub mod rng;
+pub mod support;
 pub mod train;
 
 pub use config::{Config, Preset, ReconstructionNoise, Scaling};

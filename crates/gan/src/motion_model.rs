@@ -6,6 +6,7 @@ use super::contact::{ContactLayout, FootChain, Rotation};
 use super::drift::keep_root_in_range;
 use super::footfix::fix_foot_skate;
 use super::model::Gan;
+use super::support::follow_supporting_feet;
 use super::train::TrainData;
 use burn::prelude::*;
 use glam::{Quat, Vec3};
@@ -163,7 +164,7 @@ pub struct GenerateOptions {
     pub keep_structure: usize,
     /// Keep the root path within the original's range (extended along its travel for longer outputs).
     pub drift_control: bool,
-    /// Hold planted feet with leg IK.
+    /// Hold planted feet: the root follows the supporting foot, then leg IK holds each plant.
     pub foot_fix: bool,
 }
 
@@ -200,6 +201,7 @@ impl Model {
             // clip's floor, slow, whatever the network's label says.
             let template = &self.features.template;
             let floors = floor_heights(&template.world_positions(), template.skeleton.len(), &layout.feet, layout.up);
+            follow_supporting_feet(&mut out, &layout.feet, &floors, layout.up);
             let standing = standing(&out, &layout.feet, &floors, layout.up, self.options.contact_speed);
             let contacts: Vec<bool> = (0..frames)
                 .flat_map(|i| {
