@@ -2,6 +2,7 @@
 //! the orbit camera that frames and projects it.
 
 use glam::{Mat4, Quat, Vec3, Vec4, camera};
+use motif_motion::Motion;
 
 /// The turn that stands a clip up in the viewer's Y-up world: Z-up clips (`Motion::up_axis` 2)
 /// turn about X so that +Z becomes +Y and their front (−Y, as Z-up exporters face) becomes +Z,
@@ -32,15 +33,72 @@ impl Camera {
         projection * camera::rh::view::look_at_mat4(self.eye(), self.target, Vec3::Y)
     }
 
-    /// Fits a bounding box, looking from the front and a little above.
+    /// Fits a bounding box, looking from the front and a little above: the nearest distance at
+    /// which all eight corners (so everything inside) project within [`FILL`] of the viewport.
     pub fn frame(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
-        let radius = ((hi - lo).length() * 0.5).max(1e-3);
         self.target = (lo + hi) * 0.5;
         self.yaw = 0.5;
         self.pitch = 0.25;
-        let half_fov = (FOV_Y * 0.5).min(FOV_Y * 0.5 * aspect.max(0.1));
-        self.distance = radius / half_fov.sin() * 1.05;
+        let back = (self.eye() - self.target).normalize_or(Vec3::Z);
+        let right = Vec3::Y.cross(back).normalize_or(Vec3::X);
+        let up = back.cross(right);
+        let tan_y = (FOV_Y * 0.5).tan() * FILL;
+        let tan_x = tan_y * aspect.max(0.1);
+        let size = (hi - lo).length().max(1e-3);
+        let mut distance = size * 0.05;
+        for corner in 0..8 {
+            let pick = |bit: usize, a: f32, b: f32| if corner & bit == 0 { a } else { b };
+            let q = Vec3::new(pick(1, lo.x, hi.x), pick(2, lo.y, hi.y), pick(4, lo.z, hi.z)) - self.target;
+            // The corner lies `distance - q·back` in front of the eye, and needs this much.
+            let depth = (q.dot(right).abs() / tan_x).max(q.dot(up).abs() / tan_y).max(size * 0.05);
+            distance = distance.max(q.dot(back) + depth);
+        }
+        self.distance = distance;
     }
+}
+
+/// Share of a viewport's half-width and half-height that a framed clip may fill.
+pub const FILL: f32 = 0.9;
+
+/// A canvas rectangle (x, y, width, height) and the tracks drawn in it.
+pub type Viewport = ((f64, f64, f64, f64), Vec<usize>);
+
+/// Viewport rectangles (x, y, width, height) of a `width × height` canvas and the tracks each
+/// shows: every track in one, or one each in a row (a grid of two rows past three).
+pub fn viewports(tracks: usize, overlay: bool, width: f64, height: f64) -> Vec<Viewport> {
+    if overlay || tracks <= 1 {
+        return vec![((0.0, 0.0, width, height), (0..tracks).collect())];
+    }
+    let columns = if tracks <= 3 { tracks } else { tracks.div_ceil(2) };
+    let rows = tracks.div_ceil(columns);
+    let (w, h) = (width / columns as f64, height / rows as f64);
+    (0..tracks).map(|i| (((i % columns) as f64 * w, (i / columns) as f64 * h, w, h), vec![i])).collect()
+}
+
+/// What the viewer draws of `motion`: the parent of each point, and per frame every joint's world
+/// position plus each end site as an extra leaf (so hands, feet and the head have their last
+/// bone), turned so the clip's up axis is the viewer's Y. Points past the joints are end sites.
+pub fn figure(motion: &Motion) -> (Vec<Option<usize>>, Vec<Vec3>) {
+    let joints = &motion.skeleton.joints;
+    let turn = upright(motion.up_axis());
+    let (rotations, positions) = motion.world_transforms();
+    let ends: Vec<usize> = (0..joints.len()).filter(|&j| joints[j].end_site.is_some()).collect();
+    let mut parents: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
+    parents.extend(ends.iter().map(|&j| Some(j)));
+    let mut points = Vec::with_capacity(motion.frames() * parents.len());
+    for frame in 0..motion.frames() {
+        let at = frame * joints.len();
+        points.extend(positions[at..at + joints.len()].iter().map(|p| turn * *p));
+        points.extend(
+            ends.iter().map(|&j| turn * (positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default())),
+        );
+    }
+    (parents, points)
+}
+
+/// The box around `points`.
+pub fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
+    points.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
 }
 
 /// A viewport (x, y, width, height in pixels, y down) and its camera transform.
@@ -67,10 +125,9 @@ impl View {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use motif_motion::Motion;
 
     /// A stick figure 180 units tall and 40 wide, standing along `up` (1 Y, 2 Z).
-    fn figure(up: usize) -> Motion {
+    fn stick_figure(up: usize) -> Motion {
         let along = |x: f32, height: f32| if up == 2 { format!("{x} 0 {height}") } else { format!("{x} {height} 0") };
         let text = format!(
             "HIERARCHY\nROOT Hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n  JOINT Head\n  {{\n    OFFSET {}\n    CHANNELS 3 Zrotation Yrotation Xrotation\n    End Site\n    {{\n      OFFSET {}\n    }}\n  }}\n  JOINT LeftFoot\n  {{\n    OFFSET {}\n    CHANNELS 3 Zrotation Yrotation Xrotation\n    End Site\n    {{\n      OFFSET {}\n    }}\n  }}\n  JOINT RightFoot\n  {{\n    OFFSET {}\n    CHANNELS 3 Zrotation Yrotation Xrotation\n    End Site\n    {{\n      OFFSET {}\n    }}\n  }}\n}}\nMOTION\nFrames: 1\nFrame Time: 0.04\n{}\n",
@@ -85,12 +142,52 @@ mod tests {
         Motion::from_bvh(&motif_bvh::read(&text).unwrap())
     }
 
+    /// The smallest margin, as a share of the viewport's width or height, between any point of
+    /// any frame of `motion` and its viewport's edge, with `tracks` tracks laid out in a 900 × 560
+    /// canvas (side by side, or a grid past three) framed on `motion`.
+    fn smallest_margin(motion: &Motion, tracks: usize) -> f64 {
+        let (_, points) = figure(motion);
+        let (lo, hi) = bounds(&points);
+        let mut margin = f64::MAX;
+        for ((x0, y0, w, h), _) in viewports(tracks, false, 900.0, 560.0) {
+            let mut camera = Camera { target: Vec3::ZERO, yaw: 0.0, pitch: 0.0, distance: 1.0 };
+            camera.frame(lo, hi, (w / h) as f32);
+            let view = View { matrix: camera.matrix((w / h) as f32), x0, y0, w, h };
+            for p in &points {
+                let (x, y) = view.project(*p).expect("in front of the camera");
+                margin = margin.min((x - x0).min(x0 + w - x) / w).min((y - y0).min(y0 + h - y) / h);
+            }
+        }
+        margin
+    }
+
+    #[test]
+    fn every_clip_fits_its_viewport_in_every_layout() {
+        let mut clips = vec![
+            ("demo".to_string(), include_str!("../www/demo.bvh").to_string()),
+            ("quadruped".into(), include_str!("../www/quadruped.bvh").into()),
+            ("hexapod".into(), include_str!("../www/hexapod.bvh").into()),
+        ];
+        clips.extend(motif_testdata::all());
+        for (name, text) in clips {
+            let motion = Motion::from_bvh(&motif_bvh::read(&text).unwrap());
+            // One clip, a result beside it, and the comparison's grid of five.
+            let margins = [1, 2, 5].map(|tracks| smallest_margin(&motion, tracks));
+            eprintln!(
+                "{name}: smallest margin {:.3} alone, {:.3} side by side, {:.3} in a grid of five",
+                margins[0], margins[1], margins[2]
+            );
+            // `FILL` leaves (1 - FILL) / 2 of each side free; the rest is the box's corners reaching further.
+            assert!(margins.iter().all(|&m| m >= (1.0 - FILL as f64) / 2.0 - 1e-3), "{name}: {margins:?}");
+        }
+    }
+
     /// Width and height in pixels of `motion`'s first frame, stood up and framed in a square view.
     fn projected_size(motion: &Motion) -> (f64, f64) {
         let turn = upright(motion.up_axis());
         let n = motion.skeleton.len();
         let points: Vec<Vec3> = motion.world_positions()[..n].iter().map(|p| turn * *p).collect();
-        let (lo, hi) = points.iter().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let (lo, hi) = bounds(&points);
         let mut camera = Camera { target: Vec3::ZERO, yaw: 0.0, pitch: 0.0, distance: 1.0 };
         camera.frame(lo, hi, 1.0);
         let view = View { matrix: camera.matrix(1.0), x0: 0.0, y0: 0.0, w: 400.0, h: 400.0 };
@@ -109,21 +206,21 @@ mod tests {
 
     #[test]
     fn a_z_up_figure_is_drawn_taller_than_wide() {
-        let motion = figure(2);
+        let motion = stick_figure(2);
         assert_eq!(motion.up_axis(), 2);
         assert_taller_than_wide(&motion, "Z-up figure");
     }
 
     #[test]
     fn a_y_up_figure_is_drawn_taller_than_wide() {
-        let motion = figure(1);
+        let motion = stick_figure(1);
         assert_eq!(motion.up_axis(), 1);
         assert_taller_than_wide(&motion, "Y-up figure");
     }
 
     #[test]
     fn a_z_up_figure_keeps_its_head_above_its_feet() {
-        let motion = figure(2);
+        let motion = stick_figure(2);
         let turn = upright(motion.up_axis());
         let p = motion.world_positions();
         assert!((turn * p[1]).y > (turn * p[2]).y + 100.0);

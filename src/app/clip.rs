@@ -1,12 +1,63 @@
 //! The loaded clip: where it came from, the parsed file, and its summary.
 
 use motif_bvh::{self as bvh, Bvh};
-use motif_motion::Motion;
+use motif_motion::{Motion, contacts};
+
+/// The synthetic clips embedded in the app (`motif demo`, `motif demo --creature …`): free to
+/// redistribute, so they load without a network.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Demo {
+    Dance,
+    Quadruped,
+    Hexapod,
+}
+
+impl Demo {
+    pub const ALL: [Demo; 3] = [Demo::Dance, Demo::Quadruped, Demo::Hexapod];
+
+    /// Its name in a share link's `clip` parameter and in download names.
+    pub fn name(self) -> &'static str {
+        match self {
+            Demo::Dance => "demo",
+            Demo::Quadruped => "quadruped",
+            Demo::Hexapod => "hexapod",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Demo> {
+        Demo::ALL.into_iter().find(|d| d.name() == name)
+    }
+
+    /// What the demo menu says.
+    pub fn label(self) -> &'static str {
+        match self {
+            Demo::Dance => "dance (two legs)",
+            Demo::Quadruped => "quadruped walk (four legs)",
+            Demo::Hexapod => "hexapod tripod gait (six legs)",
+        }
+    }
+
+    pub fn text(self) -> &'static str {
+        match self {
+            Demo::Dance => include_str!("../../www/demo.bvh"),
+            Demo::Quadruped => include_str!("../../www/quadruped.bvh"),
+            Demo::Hexapod => include_str!("../../www/hexapod.bvh"),
+        }
+    }
+
+    fn file(self) -> &'static str {
+        match self {
+            Demo::Dance => "www/demo.bvh",
+            Demo::Quadruped => "www/quadruped.bvh",
+            Demo::Hexapod => "www/hexapod.bvh",
+        }
+    }
+}
 
 /// Where the current clip came from; a share link can only name demo and URL sources.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Source {
-    Demo,
+    Demo(Demo),
     File(String),
     Url(String),
 }
@@ -15,7 +66,7 @@ impl Source {
     /// What the header shows.
     pub fn describe(&self) -> String {
         match self {
-            Source::Demo => "demo clip (synthetic, www/demo.bvh)".into(),
+            Source::Demo(demo) => format!("demo clip (synthetic, {})", demo.file()),
             Source::File(name) => format!("file {name}"),
             Source::Url(url) => format!("from {url}"),
         }
@@ -24,7 +75,7 @@ impl Source {
     /// A file name stem for downloads.
     pub fn stem(&self) -> String {
         let name = match self {
-            Source::Demo => "demo",
+            Source::Demo(demo) => demo.name(),
             Source::File(name) => name.as_str(),
             Source::Url(url) => url.rsplit('/').next().unwrap_or(url).split(['?', '#']).next().unwrap_or(url),
         };
@@ -37,7 +88,7 @@ impl Source {
     /// The value of the share link's `clip` parameter, when there is one.
     pub fn share_value(&self) -> Option<String> {
         match self {
-            Source::Demo => Some("demo".into()),
+            Source::Demo(demo) => Some(demo.name().into()),
             Source::Url(url) => Some(url.clone()),
             Source::File(_) => None,
         }
@@ -52,6 +103,10 @@ pub struct Clip {
     pub motion: Motion,
     /// The frames the engines train on: without a leading T-pose reference frame.
     pub performance_frames: usize,
+    /// The contact joints, in skeleton order: those found from the motion, until the user clicks
+    /// joints in or out (or loads a model trained on other ones).
+    pub feet: Vec<usize>,
+    pub found_feet: Vec<usize>,
 }
 
 impl Clip {
@@ -60,7 +115,28 @@ impl Clip {
         let bvh = read(&text).map_err(|e| format!("{}: {e}", source.describe()))?;
         let motion = Motion::from_bvh(&bvh);
         let performance_frames = motion.performance_frames();
-        Ok(Clip { source, motion, performance_frames, bvh, text })
+        let feet = contacts::find_feet_in(&motion);
+        Ok(Clip { source, motion, performance_frames, found_feet: feet.clone(), feet, bvh, text })
+    }
+
+    pub fn toggle_foot(&mut self, joint: usize) {
+        match self.feet.binary_search(&joint) {
+            Ok(at) => _ = self.feet.remove(at),
+            Err(at) => self.feet.insert(at, joint),
+        }
+    }
+
+    /// The contact joints by name for training, where they are not those found.
+    pub fn chosen_feet(&self) -> Option<Vec<String>> {
+        let names = self.feet.iter().map(|&j| self.motion.skeleton.joints[j].name.clone());
+        (self.feet != self.found_feet).then(|| names.collect())
+    }
+
+    /// The joints with these names, in skeleton order (a model's feet, on this clip's skeleton).
+    pub fn joints_named(&self, names: &[String]) -> Vec<usize> {
+        let mut joints: Vec<usize> = names.iter().filter_map(|name| self.motion.skeleton.find(name)).collect();
+        joints.sort_unstable();
+        joints
     }
 
     pub fn fps(&self) -> f64 {
@@ -82,7 +158,7 @@ impl Clip {
     }
 }
 
-fn plural(n: usize) -> &'static str {
+pub fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
 }
 

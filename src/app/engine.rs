@@ -29,9 +29,13 @@ pub struct TrainingRun {
 }
 
 impl TrainingRun {
-    pub fn start(motion: &Motion, preset: &str, device: &Device) -> Result<TrainingRun, String> {
+    /// `feet` names the contact joints; none: those found from the motion.
+    pub fn start(motion: &Motion, preset: &str, feet: Option<Vec<String>>, device: &Device) -> Result<TrainingRun, String> {
         let config = config(preset)?;
-        let prepared = gan::Prepared::new(motion, FeatureOptions::default())?;
+        if let Some(unknown) = feet.iter().flatten().find(|name| motion.skeleton.find(name).is_none()) {
+            return Err(format!("the clip has no joint named {unknown:?} to stand on"));
+        }
+        let prepared = gan::Prepared::new(motion, FeatureOptions { feet, ..FeatureOptions::default() })?;
         let trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| e.to_string())?;
         Ok(TrainingRun { trainer, prepared, last_losses: gan::Losses::default() })
     }
@@ -85,6 +89,11 @@ impl TrainedModel {
     pub async fn generate(&self, device: &Device, frames: usize, seed: u64, structure: usize) -> Result<Motion, String> {
         let options = gan::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
         self.0.generate_async(device, frames, &options).await
+    }
+
+    /// The contact joints it was trained with, where they were chosen rather than found.
+    pub fn feet(&self) -> Option<Vec<String>> {
+        self.0.options.feet.clone()
     }
 
     pub fn to_bytes(&self) -> Vec<u8> {

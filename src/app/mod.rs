@@ -22,7 +22,7 @@ mod worker;
 
 use crate::protocol::waiting::{Incoming, Job, Waiting};
 use crate::protocol::{FromWorker, Id, Reply, Request};
-use clip::{Clip, Source};
+use clip::{Clip, Demo, Source};
 use motif_motion::length::{Length, Unit};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -45,8 +45,13 @@ pub enum Msg {
     Load(Source, Result<String, String>),
     Dragging(bool),
     OpenFile(web_sys::File),
+    OpenDemo(Demo),
     Key(KeyboardEvent),
     Player(stage::Action),
+    /// A click on this joint of the original: it becomes a contact joint, or stops being one.
+    ToggleFoot(usize),
+    /// Back to the contact joints found from the motion.
+    FoundFeet,
     Unit(Unit),
     Length(f64),
     Preset(String),
@@ -164,13 +169,16 @@ impl Component for App {
         if let Some(frames) = shared.frames {
             app.target = Length { unit: Unit::Frames, value: frames as f64 };
         }
-        match shared.clip.clone().filter(|c| c != "demo") {
+        match shared.clip.clone().filter(|c| Demo::from_name(c).is_none()) {
             Some(url) => {
                 let source = Source::Url(url.clone());
                 app.loading = Some(format!("Loading {url} …"));
                 ctx.link().send_future(async move { Msg::Load(source, dom::fetch_text(&url).await) });
             }
-            None => ctx.link().send_message(Msg::Load(Source::Demo, Ok(DEMO.to_string()))),
+            None => {
+                let demo = shared.clip.as_deref().and_then(Demo::from_name).unwrap_or(Demo::Dance);
+                ctx.link().send_message(Msg::OpenDemo(demo));
+            }
         }
         app.pending = shared.wants_result().then_some(shared);
         app
@@ -228,11 +236,22 @@ impl Component for App {
                 self.loading = Some(format!("Reading {name} …"));
                 ctx.link().send_future(async move { Msg::Load(Source::File(name), dom::file_text(&file).await) });
             }
+            Msg::OpenDemo(demo) => ctx.link().send_message(Msg::Load(Source::Demo(demo), Ok(demo.text().to_string()))),
             Msg::Key(event) => return self.key(ctx, event),
             Msg::Player(action) => {
                 if let Some(viewer) = &self.viewer {
                     action.apply(&mut viewer.borrow_mut());
                 }
+            }
+            Msg::ToggleFoot(joint) => {
+                let Some(clip) = &mut self.clip else { return false };
+                clip.toggle_foot(joint);
+                self.show(false);
+            }
+            Msg::FoundFeet => {
+                let Some(clip) = &mut self.clip else { return false };
+                clip.feet = clip.found_feet.clone();
+                self.show(false);
             }
             Msg::Unit(unit) => {
                 if let Some(clip) = &self.clip {
@@ -307,7 +326,8 @@ impl Component for App {
                         {"Open BVH: "}
                         <input type="file" id="file" accept=".bvh,.BVH" onchange={onpick}/>
                     </label>
-                    <span class="muted">{"or drop a .bvh file anywhere"}</span>
+                    <span class="muted">{"or drop a .bvh file anywhere, or play a demo: "}</span>
+                    { demo_menu(self, ctx) }
                 </header>
                 <main>
                     <div class="stage">
@@ -316,7 +336,7 @@ impl Component for App {
                     </div>
                     <aside>
                         { panels::status(self) }
-                        { panels::clip(self) }
+                        { panels::clip(self, ctx) }
                         { panels::resize(self, ctx) }
                         { panels::result(self, ctx) }
                         { compare::panel(self, ctx) }
@@ -420,8 +440,12 @@ impl App {
                 self.model = Some(Model { bytes, id: Some(id) });
                 self.trained(levels, note);
             }
-            Reply::Loaded { levels } => match self.offered.take() {
+            Reply::Loaded { levels, feet } => match self.offered.take() {
                 Some((name, bytes)) => {
+                    if let Some(clip) = &mut self.clip {
+                        clip.feet = feet.map(|names| clip.joints_named(&names)).unwrap_or_else(|| clip.found_feet.clone());
+                    }
+                    self.show(false);
                     self.model = Some(Model { bytes, id: Some(id) });
                     self.trained(levels, format!("loaded from {name}"));
                 }
@@ -512,11 +536,13 @@ impl App {
     /// Puts the clip, and the result or the comparison, in the viewer.
     fn show(&mut self, reframe: bool) {
         let (Some(viewer), Some(clip)) = (&self.viewer, &self.clip) else { return };
-        let mut tracks = vec![Track::from_motion("original", &clip.motion)];
+        // Every track has the clip's skeleton, so its feet.
+        let feet = &clip.feet;
+        let mut tracks = vec![Track::from_motion("original", &clip.motion, feet)];
         if let Some(outcome) = &self.compare {
-            tracks.extend(outcome.rows.iter().map(|row| Track::from_motion(&row.label, &row.motion)));
+            tracks.extend(outcome.rows.iter().map(|row| Track::from_motion(&row.label, &row.motion, feet)));
         } else if let Some(result) = &self.result {
-            tracks.push(Track::from_motion(&format!("result, seed {}", result.seed), &result.motion));
+            tracks.push(Track::from_motion(&format!("result, seed {}", result.seed), &result.motion, feet));
         }
         viewer.borrow_mut().set_tracks(tracks, reframe);
     }
@@ -554,7 +580,7 @@ impl App {
         if matches!(self.training, Training::Running { .. }) || self.device.is_none() {
             return;
         }
-        let request = Request::Train { bvh: clip.text.clone(), preset: self.preset.clone() };
+        let request = Request::Train { bvh: clip.text.clone(), preset: self.preset.clone(), feet: clip.chosen_feet() };
         self.send(Job::Model, request);
         self.forget_generation();
         self.model = None;
@@ -653,6 +679,25 @@ impl App {
     }
 }
 
+/// The embedded demo clips; the one shown is selected.
+fn demo_menu(app: &App, ctx: &Context<App>) -> Html {
+    let shown = app.clip.as_ref().and_then(|c| match c.source {
+        Source::Demo(demo) => Some(demo),
+        _ => None,
+    });
+    let onchange = ctx.link().batch_callback(|e: Event| {
+        Demo::from_name(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()).map(Msg::OpenDemo)
+    });
+    html! {
+        <select id="demo-clip" aria-label="Demo clip" {onchange}>
+            if shown.is_none() { <option value="" selected=true>{"demo clips…"}</option> }
+            { for Demo::ALL.into_iter().map(|demo| html! {
+                <option value={demo.name()} selected={shown == Some(demo)}>{demo.label()}</option>
+            }) }
+        </select>
+    }
+}
+
 /// A new seed that is easy to read and type (the variation button).
 fn next_seed(seed: u64) -> u64 {
     seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407) % 100_000
@@ -667,5 +712,3 @@ fn mark_ready() {
         let _ = js_sys::Reflect::set(&window, &key, &dom::now_ms().into());
     }
 }
-
-const DEMO: &str = include_str!("../../www/demo.bvh");

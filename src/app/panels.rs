@@ -1,9 +1,11 @@
 //! The side panels: clip summary, resizing and training, the result, and the help texts.
 //! yew escapes every string it renders, so file names and messages from files are safe as text.
 
+use super::clip::plural;
 use super::length;
 use super::{App, Msg, Training, engine};
 use motif_gan::Preset;
+use motif_motion::contacts;
 use motif_motion::length::{Length, MAX_RATIO, MIN_RATIO, Unit, duration};
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
@@ -17,14 +19,25 @@ pub fn status(app: &App) -> Html {
     }
 }
 
-pub fn clip(app: &App) -> Html {
+pub fn clip(app: &App, ctx: &Context<App>) -> Html {
     let Some(clip) = &app.clip else { return html! {} };
+    let skeleton = &clip.motion.skeleton;
+    let names: Vec<&str> = clip.feet.iter().map(|&j| skeleton.joints[j].name.as_str()).collect();
+    let legs = contacts::legs_of(skeleton, &clip.feet).len();
+    let feet = if names.is_empty() { "none".to_string() } else { format!("{} ({legs} leg{})", names.join(", "), plural(legs)) };
+    let chosen = clip.feet != clip.found_feet;
     html! {
         <section id="clip" aria-label="Clip summary">
             <h2>{"Clip"}</h2>
             <dl class="summary">
                 { for clip.summary().into_iter().map(|(label, value)| html! { <><dt>{label}</dt><dd>{value}</dd></> }) }
+                <dt>{"feet"}</dt><dd id="feet" data-count={clip.feet.len().to_string()}>{feet}</dd>
             </dl>
+            <p class="muted">
+                { if chosen { "Chosen by hand: the next training stands on these. " } else { "Found from the motion. " } }
+                {"Click a joint of the original in the viewer to add or remove a contact joint."}
+                if chosen { {" "}<button id="found-feet" onclick={ctx.link().callback(|_| Msg::FoundFeet)}>{"Found ones"}</button> }
+            </p>
             if !clip.bvh.warnings.is_empty() {
                 <ul class="warnings">
                     { for clip.bvh.warnings.iter().map(|w| html! { <li>{format!("line {}: {}", w.line, w.message)}</li> }) }

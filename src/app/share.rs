@@ -5,7 +5,7 @@ use super::dom;
 /// What a link asks for; every field is optional except where the clip comes from.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Link {
-    /// `demo` or a URL.
+    /// A demo clip's name (`demo`, `quadruped`, `hexapod`) or a URL.
     pub clip: Option<String>,
     pub frames: Option<usize>,
     pub seed: Option<u64>,

@@ -64,7 +64,15 @@ pub fn canvas(app: &App, ctx: &Context<App>) -> Html {
     };
     let onmousedown = with(|v, e| v.pointer_down(e.offset_x() as f64, e.offset_y() as f64, e.button() != 0 || e.shift_key()));
     let onmousemove = with(|v, e| v.pointer_move(e.offset_x() as f64, e.offset_y() as f64));
-    let onmouseup = with(|v, _| v.pointer_up());
+    let onmouseleave = with(|v, _| _ = v.pointer_up());
+    let viewer = app.viewer.clone();
+    // A click on a joint of the original adds or removes it as a contact joint.
+    let onmouseup = ctx.link().batch_callback(move |_: MouseEvent| {
+        let viewer = viewer.as_ref()?;
+        let (x, y) = viewer.borrow_mut().pointer_up()?;
+        let joint = viewer.borrow().joint_at(x, y)?;
+        Some(Msg::ToggleFoot(joint))
+    });
     let viewer = app.viewer.clone();
     // yew's wheel listener is passive (no preventDefault); the page itself does not scroll.
     let onwheel = Callback::from(move |e: WheelEvent| {
@@ -76,8 +84,8 @@ pub fn canvas(app: &App, ctx: &Context<App>) -> Html {
     let ondblclick = ctx.link().callback(|_: MouseEvent| Msg::Player(Action::Reframe));
     html! {
         <canvas ref={app.canvas.clone()} id="viewer" role="img"
-            aria-label="3D skeleton viewer: drag to orbit, right-drag or shift-drag to pan, wheel to zoom, double-click to frame"
-            {onmousedown} {onmousemove} onmouseup={onmouseup.clone()} onmouseleave={onmouseup} {onwheel} {oncontextmenu} {ondblclick}>
+            aria-label="3D skeleton viewer: drag to orbit, right-drag or shift-drag to pan, wheel to zoom, double-click to frame, click a joint to make it a contact joint or not"
+            {onmousedown} {onmousemove} {onmouseup} {onmouseleave} {onwheel} {oncontextmenu} {ondblclick}>
         </canvas>
     }
 }

@@ -28,17 +28,17 @@ pub struct Finished {
     pub note: String,
 }
 
-/// Trains `motion` with `preset` on `compute`, calling `report` as it goes. When the GPU is lost,
-/// training goes on on the CPU from the levels trained so far.
+/// Trains `motion` with a preset and its contact joints (none: those found) on `compute`, calling
+/// `report` as it goes. When the GPU is lost, training goes on on the CPU from the levels trained so far.
 pub async fn run(
     motion: &Motion,
-    preset: &str,
+    (preset, feet): (&str, Option<Vec<String>>),
     compute: &Compute,
     cancel: &Cell<bool>,
     report: impl Fn(Event),
 ) -> Result<Finished, String> {
     let mut compute = compute.clone();
-    let mut training = TrainingRun::start(motion, preset, &compute.device)?;
+    let mut training = TrainingRun::start(motion, preset, feet, &compute.device)?;
     let mut slice_start = dom::now_ms();
     let mut last_report = f64::MIN;
     let mut moved = None;

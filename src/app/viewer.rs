@@ -4,7 +4,7 @@
 //! Every track is sampled at the same time in seconds, so clips of different rates stay in sync.
 
 use super::dom;
-use crate::view::{Camera, View, upright};
+use crate::view::{self, Camera, View, Viewport};
 use glam::Vec3;
 use motif_motion::Motion;
 use motif_motion::contacts;
@@ -19,6 +19,8 @@ use web_sys::{HtmlCanvasElement, OffscreenCanvas, OffscreenCanvasRenderingContex
 pub struct Track {
     pub label: String,
     pub parents: Vec<Option<usize>>,
+    /// Skeleton joints: the points past them are end sites.
+    pub joints: usize,
     /// Row-major `frames × joints`.
     pub positions: Vec<Vec3>,
     pub frame_time: f64,
@@ -29,30 +31,20 @@ pub struct Track {
 }
 
 impl Track {
-    /// World positions of every joint, plus end sites as extra leaf points so hands, feet and the
-    /// head have their last bone; turned so that the clip's up axis is the viewer's Y.
-    pub fn from_motion(label: &str, motion: &Motion) -> Track {
-        let joints = &motion.skeleton.joints;
-        let turn = upright(motion.up_axis());
-        let (rotations, positions) = motion.world_transforms();
-        let ends: Vec<usize> = (0..joints.len()).filter(|&j| joints[j].end_site.is_some()).collect();
-        let mut parents: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
-        parents.extend(ends.iter().map(|&j| Some(j)));
-        let mut points = Vec::with_capacity(motion.frames() * parents.len());
-        for frame in 0..motion.frames() {
-            let at = frame * joints.len();
-            points.extend(positions[at..at + joints.len()].iter().map(|p| turn * *p));
-            points.extend(
-                ends.iter().map(|&j| turn * (positions[at + j] + rotations[at + j] * joints[j].end_site.unwrap_or_default())),
-            );
+    /// The clip as drawn ([`crate::view::figure`]), with `feet` marked where they are planted.
+    pub fn from_motion(label: &str, motion: &Motion, feet: &[usize]) -> Track {
+        let (parents, points) = view::figure(motion);
+        let planted = contacts::contact_labels(motion, feet, FeatureOptions::default().contact_speed);
+        let joints = motion.skeleton.len();
+        Track {
+            label: label.to_string(),
+            parents,
+            joints,
+            positions: points,
+            frame_time: motion.frame_time,
+            feet: feet.to_vec(),
+            planted,
         }
-        let feet = contacts::find_feet_in(motion);
-        let planted = contacts::contact_labels(motion, &feet, FeatureOptions::default().contact_speed);
-        Track { label: label.to_string(), parents, positions: points, frame_time: motion.frame_time, feet, planted }
-    }
-
-    pub fn joints(&self) -> usize {
-        self.parents.len()
     }
 
     pub fn frames(&self) -> usize {
@@ -72,12 +64,13 @@ impl Track {
     }
 
     fn pose(&self, frame: usize) -> &[Vec3] {
-        let n = self.joints();
+        let n = self.parents.len();
         &self.positions[frame * n..(frame + 1) * n]
     }
 
+    /// The whole clip's extent: every frame, every point.
     fn bounds(&self) -> (Vec3, Vec3) {
-        self.positions.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+        view::bounds(&self.positions)
     }
 }
 
@@ -108,10 +101,17 @@ struct Signature {
     dark: bool,
 }
 
-enum Drag {
-    Orbit { x: f64, y: f64 },
-    Pan { x: f64, y: f64 },
+/// A mouse button held on the canvas: where it went down and where it was last.
+struct Drag {
+    from: (f64, f64),
+    at: (f64, f64),
+    pan: bool,
 }
+
+/// A press released within this many CSS pixels of where it went down is a click, not a drag.
+const CLICK_SLOP: f64 = 4.0;
+/// A click picks the joint drawn nearest to it within this many CSS pixels.
+const PICK_RADIUS: f64 = 12.0;
 
 struct Theme {
     background: &'static str,
@@ -148,6 +148,10 @@ pub struct Viewer {
     pub layout: Layout,
     pub player: Player,
     camera: Camera,
+    /// The camera frames the clips again when they or the viewports change, until the user moves it.
+    follow: bool,
+    /// The viewport aspect the camera was last framed for.
+    framed_aspect: f32,
     /// Ground height and grid cell, from the first track.
     ground: f32,
     cell: f32,
@@ -163,8 +167,6 @@ pub struct Viewer {
 
 /// Called with the player and the first track after each drawn frame.
 pub type FrameHook = Box<dyn Fn(&Player, &Track)>;
-/// A canvas rectangle (x, y, width, height) and the tracks drawn in it.
-type Viewport = ((f64, f64, f64, f64), Vec<usize>);
 
 impl Viewer {
     pub fn new(canvas: HtmlCanvasElement) -> Result<Viewer, String> {
@@ -182,6 +184,8 @@ impl Viewer {
             layout: Layout::SideBySide,
             player: Player { time: 0.0, playing: true, speed: 1.0, looping: true },
             camera: Camera { target: Vec3::ZERO, yaw: 0.5, pitch: 0.25, distance: 5.0 },
+            follow: true,
+            framed_aspect: 0.0,
             ground: 0.0,
             cell: 1.0,
             drag: None,
@@ -192,7 +196,8 @@ impl Viewer {
         })
     }
 
-    /// Replaces what is shown; `reframe` moves the camera to fit (a new clip, not a new result).
+    /// Replaces what is shown; `reframe` (a new clip, not a new result) rewinds and frames them
+    /// even when the user has moved the camera.
     pub fn set_tracks(&mut self, tracks: Vec<Track>, reframe: bool) {
         self.tracks = tracks.into_iter().filter(|t| t.frames() > 0).collect();
         self.shown = None;
@@ -203,18 +208,27 @@ impl Viewer {
             self.cell = nice_cell((hi.y - lo.y).max(1e-3));
             if reframe {
                 self.player.time = 0.0;
-                self.reframe();
+                self.follow = true;
+            }
+            if self.follow {
+                self.fit();
             }
         }
         self.player.time = self.player.time.min(self.play_time());
     }
 
+    /// Frames every track's whole clip, and follows them again.
     pub fn reframe(&mut self) {
+        self.follow = true;
+        self.fit();
+    }
+
+    fn fit(&mut self) {
         let Some((lo, hi)) = self.tracks.iter().map(Track::bounds).reduce(|(a, b), (c, d)| (a.min(c), b.max(d))) else {
             return;
         };
-        let aspect = self.viewport_aspect();
-        self.camera.frame(lo, hi, aspect);
+        self.framed_aspect = self.viewport_aspect();
+        self.camera.frame(lo, hi, self.framed_aspect);
     }
 
     /// The longest track's play time in seconds.
@@ -243,34 +257,55 @@ impl Viewer {
     }
 
     pub fn pointer_down(&mut self, x: f64, y: f64, pan: bool) {
-        self.drag = Some(if pan { Drag::Pan { x, y } } else { Drag::Orbit { x, y } });
+        self.drag = Some(Drag { from: (x, y), at: (x, y), pan });
     }
 
     pub fn pointer_move(&mut self, x: f64, y: f64) {
+        let Some(drag) = &mut self.drag else { return };
+        let (dx, dy) = (x - drag.at.0, y - drag.at.1);
+        drag.at = (x, y);
+        if dx == 0.0 && dy == 0.0 {
+            return;
+        }
+        self.follow = false;
         let camera = &mut self.camera;
-        match &mut self.drag {
-            Some(Drag::Orbit { x: x0, y: y0 }) => {
-                camera.yaw -= ((x - *x0) * 0.008) as f32;
-                camera.pitch = (camera.pitch + ((y - *y0) * 0.008) as f32).clamp(-1.45, 1.45);
-                (*x0, *y0) = (x, y);
-            }
-            Some(Drag::Pan { x: x0, y: y0 }) => {
-                let forward = (camera.target - camera.eye()).normalize();
-                let right = forward.cross(Vec3::Y).normalize_or_zero();
-                let up = right.cross(forward);
-                let scale = camera.distance * 0.0015;
-                camera.target += (-right * (x - *x0) as f32 + up * (y - *y0) as f32) * scale;
-                (*x0, *y0) = (x, y);
-            }
-            None => {}
+        if drag.pan {
+            let forward = (camera.target - camera.eye()).normalize();
+            let right = forward.cross(Vec3::Y).normalize_or_zero();
+            let up = right.cross(forward);
+            let scale = camera.distance * 0.0015;
+            camera.target += (-right * dx as f32 + up * dy as f32) * scale;
+        } else {
+            camera.yaw -= (dx * 0.008) as f32;
+            camera.pitch = (camera.pitch + (dy * 0.008) as f32).clamp(-1.45, 1.45);
         }
     }
 
-    pub fn pointer_up(&mut self) {
-        self.drag = None;
+    /// Ends a drag; a left press released where it went down was a click, and gives where it was.
+    pub fn pointer_up(&mut self) -> Option<(f64, f64)> {
+        let drag = self.drag.take()?;
+        let moved = (drag.at.0 - drag.from.0).hypot(drag.at.1 - drag.from.1);
+        (moved <= CLICK_SLOP && !drag.pan).then_some(drag.from)
+    }
+
+    /// The skeleton joint of the first track (the original) drawn nearest to `(x, y)` in CSS
+    /// pixels, when one is within reach of a click; end sites are no joints.
+    pub fn joint_at(&self, x: f64, y: f64) -> Option<usize> {
+        let track = self.tracks.first()?;
+        let ratio = dom::window().device_pixel_ratio();
+        let (width, height) =
+            (self.canvas.client_width().max(1) as f64 * ratio, self.canvas.client_height().max(1) as f64 * ratio);
+        let ((x0, y0, w, h), _) = self.viewports(width, height).into_iter().find(|(_, shown)| shown.contains(&0))?;
+        let view = View { matrix: self.camera.matrix((w / h) as f32), x0, y0, w, h };
+        let (x, y) = (x * ratio, y * ratio);
+        let pose = &track.pose(track.frame_at(self.player.time))[..track.joints];
+        let distance = |p: &Vec3| view.project(*p).map(|(px, py)| (px - x).hypot(py - y)).unwrap_or(f64::MAX);
+        let (joint, nearest) = pose.iter().map(distance).enumerate().min_by(|a, b| a.1.total_cmp(&b.1))?;
+        (nearest <= PICK_RADIUS * ratio).then_some(joint)
     }
 
     pub fn zoom(&mut self, delta: f64) {
+        self.follow = false;
         self.camera.distance *= (delta * 0.0012).exp() as f32;
     }
 
@@ -289,6 +324,10 @@ impl Viewer {
                     self.player.playing = false;
                 }
             }
+        }
+        // A result or a comparison joined, or the page was resized: the viewports changed shape.
+        if self.follow && (self.viewport_aspect() - self.framed_aspect).abs() > 1e-3 * self.framed_aspect {
+            self.fit();
         }
         let signature = self.signature();
         if self.drawn != Some(signature) {
@@ -317,14 +356,7 @@ impl Viewer {
 
     /// Viewport rectangles in canvas pixels, and the tracks each one shows.
     fn viewports(&self, width: f64, height: f64) -> Vec<Viewport> {
-        let n = self.tracks.len();
-        if self.layout == Layout::Overlay || n <= 1 {
-            return vec![((0.0, 0.0, width, height), (0..n).collect())];
-        }
-        let columns = if n <= 3 { n } else { n.div_ceil(2) };
-        let rows = n.div_ceil(columns);
-        let (w, h) = (width / columns as f64, height / rows as f64);
-        (0..n).map(|i| (((i % columns) as f64 * w, (i / columns) as f64 * h, w, h), vec![i])).collect()
+        view::viewports(self.tracks.len(), self.layout == Layout::Overlay, width, height)
     }
 
     fn viewport_aspect(&self) -> f32 {

@@ -101,7 +101,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
             Device::Looking(waiting) => waiting.push(id),
             Device::Found(compute) => answer(id, Reply::Device { label: compute.label.clone() }),
         },
-        Request::Train { bvh, preset } => {
+        Request::Train { bvh, preset, feet } => {
             let Some(compute) = found(state) else {
                 return fail(id, "the engine is still looking for a device".into());
             };
@@ -120,7 +120,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
                         state.borrow_mut().device = Device::Found(cpu);
                     }
                 };
-                let outcome = train::run(&motion, &preset, &compute, &cancel, report).await;
+                let outcome = train::run(&motion, (&preset, feet), &compute, &cancel, report).await;
                 state.borrow_mut().trainings.remove(&id);
                 match outcome {
                     Ok(finished) => {
@@ -166,7 +166,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
         }
         Request::LoadModel { bytes, name, bvh } => match clip(&bvh).and_then(|motion| TrainedModel::load(&bytes, &motion)) {
             Ok(model) => {
-                answer(id, Reply::Loaded { levels: model.levels() });
+                answer(id, Reply::Loaded { levels: model.levels(), feet: model.feet() });
                 state.borrow_mut().model = Some((id, Rc::new(model)));
             }
             Err(message) => fail(id, format!("{name}: {message}")),

@@ -13,8 +13,8 @@ pub mod waiting;
 use serde::{Deserialize, Serialize};
 use std::fmt::Display;
 
-/// Changes whenever a message changes shape.
-pub const VERSION: u32 = 1;
+/// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`).
+pub const VERSION: u32 = 2;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -42,14 +42,11 @@ pub struct FromWorker {
 pub enum Request {
     /// Say where training runs (answered by `Device` once the worker has looked for WebGPU).
     Start,
-    Train {
-        bvh: String,
-        preset: String,
-    },
+    /// Train on `bvh`; `feet` names its contact joints where the user chose them (none: those
+    /// found from the motion). The model file keeps them.
+    Train { bvh: String, preset: String, feet: Option<Vec<String>> },
     /// Stop the training `training` early: it answers with the levels trained so far.
-    Cancel {
-        training: Id,
-    },
+    Cancel { training: Id },
     /// Generate from the model that the request `model` (a training or a load) made.
     Generate {
         model: Id,
@@ -97,9 +94,10 @@ pub enum Reply {
         #[serde(with = "serde_bytes")]
         bytes: Vec<u8>,
     },
-    /// A model file was loaded.
+    /// A model file was loaded; `feet` are the contact joints it was trained with, where they were chosen.
     Loaded {
         levels: usize,
+        feet: Option<Vec<String>>,
     },
     Generated {
         bvh: String,
@@ -285,7 +283,8 @@ mod tests {
         };
         let requests = [
             Request::Start,
-            Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into() },
+            Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into(), feet: None },
+            Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into(), feet: Some(vec!["LPaw".into(), "RPaw".into()]) },
             Request::Cancel { training: 4 },
             Request::LoadModel { bytes: vec![0, 1, 255], name: "a.motif-model".into(), bvh: "HIERARCHY".into() },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(("MOTION".into(), 3.5)) },
@@ -301,7 +300,8 @@ mod tests {
             Reply::Moved { label: "CPU".into() },
             progress(),
             Reply::Trained { levels: 3, note: "trained".into(), bytes: vec![7; 5] },
-            Reply::Loaded { levels: 3 },
+            Reply::Loaded { levels: 3, feet: None },
+            Reply::Loaded { levels: 3, feet: Some(vec!["LeftToe".into()]) },
             Reply::Compared { frames: 9, rows: vec![row] },
             Reply::Failed { message: "no".into() },
             Reply::Crashed { message: "panicked".into() },
@@ -344,7 +344,7 @@ mod tests {
     fn only_progress_and_a_change_of_device_leave_a_request_open() {
         assert!(!progress().ends_request());
         assert!(!Reply::Moved { label: "CPU".into() }.ends_request());
-        assert!(Reply::Loaded { levels: 1 }.ends_request());
+        assert!(Reply::Loaded { levels: 1, feet: None }.ends_request());
         assert!(Reply::Failed { message: String::new() }.ends_request());
     }
 }
