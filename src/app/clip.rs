@@ -31,9 +31,9 @@ impl Demo {
     /// What the demo menu says.
     pub fn label(self) -> &'static str {
         match self {
-            Demo::Dance => "dance (two legs)",
-            Demo::Quadruped => "quadruped walk (four legs)",
-            Demo::Hexapod => "hexapod tripod gait (six legs)",
+            Demo::Dance => "dance",
+            Demo::Quadruped => "quadruped",
+            Demo::Hexapod => "hexapod",
         }
     }
 

@@ -326,8 +326,8 @@ impl Component for App {
                         {"Open BVH: "}
                         <input type="file" id="file" accept=".bvh,.BVH" onchange={onpick}/>
                     </label>
-                    <span class="muted">{"or drop a .bvh file anywhere, or play a demo: "}</span>
-                    { demo_menu(self, ctx) }
+                    <span class="muted">{"or drop a .bvh file anywhere"}</span>
+                    <label>{"Demo: "}{ demo_menu(self, ctx) }</label>
                 </header>
                 <main>
                     <div class="stage">
@@ -689,8 +689,8 @@ fn demo_menu(app: &App, ctx: &Context<App>) -> Html {
         Demo::from_name(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()).map(Msg::OpenDemo)
     });
     html! {
-        <select id="demo-clip" aria-label="Demo clip" {onchange}>
-            if shown.is_none() { <option value="" selected=true>{"demo clips…"}</option> }
+        <select id="demo-clip" {onchange}>
+            if shown.is_none() { <option value="" selected=true>{"choose…"}</option> }
             { for Demo::ALL.into_iter().map(|demo| html! {
                 <option value={demo.name()} selected={shown == Some(demo)}>{demo.label()}</option>
             }) }

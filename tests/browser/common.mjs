@@ -153,3 +153,30 @@ export async function generate(page, seed) {
   await page.click('#generate');
   await page.waitForFunction((s) => document.querySelector('#result-info')?.textContent.includes(`seed ${s},`), seed);
 }
+
+/** Where a canvas screenshot (PNG, base64) has pixels of any of `colours` ([r, g, b] each): how many,
+ * their bounding box [x0, y0, x1, y1], and the centre of those near the first found. */
+export async function colourPixels(page, png, colours) {
+  return page.evaluate(async ([png, colours]) => {
+    const image = new Image();
+    image.src = `data:image/png;base64,${png}`;
+    await image.decode();
+    const canvas = new OffscreenCanvas(image.width, image.height);
+    const c = canvas.getContext('2d');
+    c.drawImage(image, 0, 0);
+    const { data } = c.getImageData(0, 0, image.width, image.height);
+    const found = [];
+    for (let y = 0; y < image.height; y++) {
+      for (let x = 0; x < image.width; x++) {
+        const i = 4 * (y * image.width + x);
+        if (colours.some(([r, g, b]) => Math.abs(data[i] - r) + Math.abs(data[i + 1] - g) + Math.abs(data[i + 2] - b) < 40)) found.push([x, y]);
+      }
+    }
+    if (found.length === 0) return { count: 0, width: image.width, height: image.height };
+    const box = found.reduce(([x0, y0, x1, y1], [x, y]) => [Math.min(x0, x), Math.min(y0, y), Math.max(x1, x), Math.max(y1, y)],
+      [Infinity, Infinity, -1, -1]);
+    const near = found.filter(([x, y]) => Math.hypot(x - found[0][0], y - found[0][1]) < 16);
+    const centre = [near.reduce((s, p) => s + p[0], 0) / near.length, near.reduce((s, p) => s + p[1], 0) / near.length];
+    return { count: found.length, width: image.width, height: image.height, centre, box };
+  }, [png, colours]);
+}

@@ -2,7 +2,7 @@
 // ?clip= link to a host without CORS is explained.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { CLIP, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, longTasks } from './common.mjs';
+import { CLIP, colourPixels, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, longTasks } from './common.mjs';
 
 let srv, browser;
 before(async () => { srv = await servers(); browser = await launch({ webgpu: false }); });
@@ -79,26 +79,8 @@ test('a Z-up clip is drawn standing: its figure is taller than wide', { skip: !h
   await page.waitForFunction(() => document.querySelector('#play').textContent === 'Play');
   const png = (await page.locator('#viewer').screenshot()).toString('base64');
   // The bounding box of the first track's colour (light or dark theme), read back from the pixels.
-  const box = await page.evaluate(async (png) => {
-    const image = new Image();
-    image.src = `data:image/png;base64,${png}`;
-    await image.decode();
-    const canvas = new OffscreenCanvas(image.width, image.height);
-    const c = canvas.getContext('2d');
-    c.drawImage(image, 0, 0);
-    const { data } = c.getImageData(0, 0, image.width, image.height);
-    const colours = [[0x2f, 0x6f, 0xde], [0x6b, 0x9c, 0xff]];
-    let [x0, y0, x1, y1] = [Infinity, Infinity, -1, -1];
-    for (let y = 0; y < image.height; y++) {
-      for (let x = 0; x < image.width; x++) {
-        const i = 4 * (y * image.width + x);
-        if (colours.some(([r, g, b]) => Math.abs(data[i] - r) + Math.abs(data[i + 1] - g) + Math.abs(data[i + 2] - b) < 40)) {
-          [x0, y0, x1, y1] = [Math.min(x0, x), Math.min(y0, y), Math.max(x1, x), Math.max(y1, y)];
-        }
-      }
-    }
-    return { width: x1 - x0, height: y1 - y0 };
-  }, png);
+  const { box: [x0, y0, x1, y1] = [0, 0, -1, -1] } = await colourPixels(page, png, [[0x2f, 0x6f, 0xde], [0x6b, 0x9c, 0xff]]);
+  const box = { width: x1 - x0, height: y1 - y0 };
   await screenshot(page, 'z-up-standing');
   assert.ok(box.height > 0, 'the figure is drawn');
   assert.ok(box.height > box.width, `figure ${box.width} × ${box.height} px: lying down`);
