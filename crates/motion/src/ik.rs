@@ -1,7 +1,6 @@
 //! Inverse kinematics in two steps: a solver says where a chain's joints go so that its end
-//! reaches a target ([`two_bone`], analytic, for legs and arms), then [`aim`] turns each bone from
-//! a known frame onto its new one. A solver for longer chains would sit beside [`two_bone`],
-//! return positions and hinges the same way, and share [`aim`].
+//! reaches a target ([`two_bone`], analytic, for legs and arms; [`fabrik`], iterative, for chains
+//! of any length), then each bone is turned from its old direction onto its new one ([`aim`]).
 
 use glam::{Mat3, Quat, Vec3};
 
@@ -30,6 +29,40 @@ pub fn two_bone(root: Vec3, target: Vec3, [a, b]: [f32; 2], pole: Vec3) -> TwoBo
     TwoBone { mid: root + u * x + v * r, end: root + u * d, hinge: u.cross(v) }
 }
 
+/// Moves the joints of a chain (`points[0]` its fixed root, the last its end) so that its end
+/// reaches `target` within `tolerance`, keeping every bone's length: FABRIK (Aristidou and
+/// Lasenby 2011), at most `iterations` passes down and up the chain. Starting from the chain's
+/// own pose keeps its bends on their side; out of reach, the chain points straight at the target.
+pub fn fabrik(points: &mut [Vec3], target: Vec3, tolerance: f32, iterations: usize) {
+    let n = points.len();
+    if n < 2 {
+        return;
+    }
+    let lengths: Vec<f32> = points.windows(2).map(|w| w[0].distance(w[1])).collect();
+    let root = points[0];
+    // Each joint goes `length` from `from`, on the line to where it was.
+    let place = |from: Vec3, was: Vec3, length: f32| from + (was - from).try_normalize().unwrap_or(Vec3::NEG_Y) * length;
+    if root.distance(target) >= lengths.iter().sum::<f32>() {
+        for i in 1..n {
+            points[i] = place(points[i - 1], target, lengths[i - 1]);
+        }
+        return;
+    }
+    for _ in 0..iterations {
+        if points[n - 1].distance(target) <= tolerance {
+            break;
+        }
+        points[n - 1] = target;
+        for i in (0..n - 1).rev() {
+            points[i] = place(points[i + 1], points[i], lengths[i]);
+        }
+        points[0] = root;
+        for i in 1..n {
+            points[i] = place(points[i - 1], points[i], lengths[i - 1]);
+        }
+    }
+}
+
 /// The rotation taking a bone's frame (unit direction, unit hinge perpendicular to it) onto another.
 pub fn aim(from_dir: Vec3, from_hinge: Vec3, to_dir: Vec3, to_hinge: Vec3) -> Quat {
     let frame = |d: Vec3, h: Vec3| Mat3::from_cols(d, h, d.cross(h));
@@ -53,6 +86,33 @@ mod tests {
         // Out of reach: the chain points straight at the target.
         let end = two_bone(root, root + Vec3::X * 100.0, [30.0, 25.0], Vec3::Z).end;
         assert!((end - root).normalize().distance(Vec3::X) < 1e-5);
+    }
+
+    #[test]
+    fn fabrik_reaches_with_a_four_bone_chain_and_keeps_its_lengths() {
+        // A bent leg of four bones hanging from the origin.
+        let start = [
+            Vec3::ZERO,
+            Vec3::new(4.0, 0.0, 0.0),
+            Vec3::new(9.0, 6.0, 0.0),
+            Vec3::new(11.0, -8.0, 0.0),
+            Vec3::new(12.0, -9.0, 1.0),
+        ];
+        let lengths = |p: &[Vec3]| p.windows(2).map(|w| w[0].distance(w[1])).collect::<Vec<f32>>();
+        for target in [Vec3::new(8.0, -10.0, 3.0), Vec3::new(15.0, -2.0, -4.0), Vec3::new(3.0, -6.0, 0.5)] {
+            let mut points = start;
+            fabrik(&mut points, target, 1e-4, 64);
+            assert!(points[4].distance(target) < 1e-3, "{target}: ends at {}", points[4]);
+            assert_eq!(points[0], Vec3::ZERO, "the root stays");
+            for (got, want) in lengths(&points).iter().zip(lengths(&start)) {
+                assert!((got - want).abs() < 1e-4 * want, "{target}: a bone of {want} became {got}");
+            }
+        }
+        // Out of reach: straight at the target, lengths kept.
+        let mut points = start;
+        fabrik(&mut points, Vec3::new(0.0, -100.0, 0.0), 1e-4, 64);
+        assert!(points.iter().all(|p| p.x.abs() < 1e-4 && p.z.abs() < 1e-4 && p.y <= 0.0), "{points:?}");
+        assert!((points[4].y + lengths(&start).iter().sum::<f32>()).abs() < 1e-3);
     }
 
     #[test]
