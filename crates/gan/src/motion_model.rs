@@ -421,15 +421,12 @@ mod tests {
         assert_eq!(Model::from_bytes(&newer), Err(ModelError::Version { found: 99, expected: VERSION }));
     }
 
-    /// Issue 14 asks for no more than 1.25× the original's skate on every leg; the original's is
-    /// ≈ 0 (1e-6 heights/s), so this floor (a planted foot creeping 1 % of the figure's height a
-    /// second) stands under it. Not met yet (0.004 to 0.05 heights/s after the fix; the cause is
-    /// not yet found): printed, while the test holds the fix to what it does, five times less
-    /// skate than the GAN's own on every leg.
+    /// At most 1.25× the original's skate on every leg; the original's is ≈ 0 (1e-6 heights/s),
+    /// so this floor (a planted foot creeping 1 % of the figure's height a second) stands under it.
     const SKATE_FLOOR: f64 = 0.01;
 
     #[test]
-    fn the_foot_fix_cuts_the_skate_of_creatures_trained_tiny_on_every_leg() {
+    fn creatures_trained_tiny_skate_no_more_than_their_originals_on_every_leg() {
         use motif_demo::creature::{self, Creature};
         use motif_metrics::foot_skating_per_leg;
         let device = Device::flex();
@@ -448,12 +445,14 @@ mod tests {
             });
             for (((leg, original), (_, raw)), (_, fixed)) in original.iter().zip(&raw).zip(&fixed) {
                 let names: Vec<&str> = leg.iter().map(|&j| input.skeleton.joints[j].name.as_str()).collect();
-                let verdict = if *fixed <= (1.25 * original).max(SKATE_FLOOR) { "within" } else { "over" };
                 eprintln!(
-                    "{kind:?} {names:?}: skate in heights/s: original {original:.2e}, GAN 2x {raw:.2e}, after the foot fix {fixed:.2e} ({verdict} 1.25x the original or {SKATE_FLOOR})"
+                    "{kind:?} {names:?}: skate in heights/s: original {original:.2e}, GAN 2x {raw:.2e}, after the foot fix {fixed:.2e}"
                 );
                 assert!(*original < 1e-4, "{kind:?} {names:?}: the original skates");
-                assert!(*fixed <= raw / 5.0, "{kind:?} {names:?}: the fix leaves {fixed} of {raw} heights/s");
+                assert!(
+                    *fixed <= (1.25 * original).max(SKATE_FLOOR),
+                    "{kind:?} {names:?}: the fix leaves {fixed} of {raw} heights/s"
+                );
             }
         }
     }
