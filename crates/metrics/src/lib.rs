@@ -189,7 +189,8 @@ pub struct SharedJoints {
 pub fn evaluate_shared(original: &Motion, result: &Motion) -> Result<(Metrics, SharedJoints), String> {
     let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
     let (ours, theirs) = (names(original), names(result));
-    if ours == theirs {
+    // Same names on another scale (GANimator's walk output) still needs the rescale below.
+    if original.skeleton == result.skeleton {
         let shared = SharedJoints { used: ours, missing: vec![], extra: vec![], scale: 1.0 };
         return Ok((evaluate(original, result), shared));
     }

@@ -114,6 +114,9 @@ fn a_tool_that_drops_joints_and_rescales_is_scored_on_the_shared_ones() {
     // A copy on fewer joints and at another scale is still a copy.
     assert!(m.patch.global_diversity.unwrap() < 1e-6 && (m.speed_ratio - 1.0).abs() < 1e-4, "{m:?}");
     assert!(m.foot_skating < 1e-4, "{m:?}");
+    let (scaled, shared) = evaluate_shared(&motion, &motion.scaled(0.14)).unwrap();
+    assert!(shared.missing.is_empty() && (shared.scale - 1.0 / 0.14).abs() < 1e-3, "{shared:?}");
+    assert!((scaled.speed_ratio - 1.0).abs() < 1e-4, "the same names at another size: {scaled:?}");
     let (same, shared) = evaluate_shared(&motion, &motion).unwrap();
     assert_eq!((same, shared.scale), (evaluate(&motion, &motion), 1.0));
 }
