@@ -9,6 +9,9 @@
 //!
 //! Means ± standard deviation over training seeds.
 //!
+//! Clips: the shared walk, dance, hop, jump and long (`cmu_01_01`), or the synthetic quadruped
+//! and hexapod under `www/`.
+//!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
 //! [engine=gan|match] [preset=balanced] [save=DIR] [key=value ...]`, `save` keeps each trained model; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128).
@@ -22,7 +25,6 @@ use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Instant;
 
 const CLIPS: [(&str, &str); 5] = [
     ("walk", "cmu_12_01_walk_pybvh.bvh"),
@@ -31,11 +33,21 @@ const CLIPS: [(&str, &str); 5] = [
     ("jump", "fair1_jumping.bvh"),
     ("long", "cmu_01_01_fairmotion.bvh"),
 ];
+/// The synthetic creatures committed under `www/` (issue 14's quadruped and hexapod rows).
+const CREATURES: [&str; 2] = ["quadruped", "hexapod"];
+
+fn clip_text(name: &str) -> Option<String> {
+    if CREATURES.contains(&name) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("www/{name}.bvh"));
+        return Some(std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())));
+    }
+    let file = CLIPS.iter().find(|(short, _)| *short == name).map_or(name, |(_, file)| file);
+    motif_testdata::text(file)
+}
 
 /// Figures of one training run, each a mean over its samples.
 #[derive(Clone, Debug, Default)]
 struct Run {
-    train_s: f64,
     /// CPU seconds of the training thread: fair when jobs share the machine.
     train_cpu_s: f64,
     floor: Scores,
@@ -55,6 +67,8 @@ struct Scores {
     order: f64,
     ends: f64,
     skate: f64,
+    /// Skeleton heights per second: the ratio means nothing where the original's is ≈ 0.
+    skate_h_s: f64,
     jitter: f64,
     speed: f64,
     drift: f64,
@@ -74,6 +88,7 @@ fn summary(original: &Motion, results: &[Motion]) -> Scores {
         s.order += value(p.order);
         s.ends += value(p.ends);
         s.skate += ratio(m.foot_skating, reference.foot_skating) / n;
+        s.skate_h_s += m.foot_skating / n;
         s.jitter += ratio(m.jitter, reference.jitter) / n;
         s.speed += m.speed_ratio / n;
         s.drift += m.root_drift / n;
@@ -112,7 +127,7 @@ fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
 fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::PathBuf>) -> Run {
     let device = Device::flex();
     let prepared = Prepared::new(original, FeatureOptions::default()).unwrap();
-    let (start, cpu) = (Instant::now(), common::cpu_seconds("/proc/thread-self/stat"));
+    let cpu = common::cpu_seconds("/proc/thread-self/stat");
     let mut trainer = Trainer::new(prepared.train_data(), config, &device).unwrap();
     while !trainer.is_done() {
         pollster::block_on(trainer.step(50)).unwrap();
@@ -121,7 +136,7 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
     if let Some(path) = save {
         std::fs::write(&path, model.to_bytes()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
-    let (train_s, train_cpu_s) = (start.elapsed().as_secs_f64(), common::cpu_seconds("/proc/thread-self/stat") - cpu);
+    let train_cpu_s = common::cpu_seconds("/proc/thread-self/stat") - cpu;
     let rec = pollster::block_on(model.reconstruct_async(&device)).unwrap();
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
     let draw = |frames: usize, shipped: bool| -> Vec<Motion> {
@@ -130,7 +145,6 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
     };
     let long = draw(frames(2.0), true);
     Run {
-        train_s,
         train_cpu_s,
         floor: summary(original, std::slice::from_ref(&rec)),
         long: summary(original, &long),
@@ -210,11 +224,33 @@ fn main() {
     }
     let mut loaded = vec![];
     for name in &clips {
-        let file = CLIPS.iter().find(|(short, _)| short == name).map_or(*name, |(_, file)| file);
-        let Some(text) = motif_testdata::text(file) else { continue };
+        let Some(text) = clip_text(name) else { continue };
         let motion = Motion::from_bvh(&motif_bvh::read(&text).expect("shared clip parses")).without_reference_pose();
         loaded.push((name.to_string(), motion));
     }
+    type Column = (&'static str, fn(&Run) -> f64);
+    let columns: [Column; 20] = [
+        ("training CPU s", |r| r.train_cpu_s),
+        ("floor global div.", |r| r.floor.global),
+        ("floor local div.", |r| r.floor.local),
+        ("2× coverage %", |r| r.long.coverage * 100.0),
+        ("2× global div.", |r| r.long.global),
+        ("2× local div.", |r| r.long.local),
+        ("2× order kept", |r| r.long.order),
+        ("2× ends copied", |r| r.long.ends),
+        ("inter-sample", |r| r.inter),
+        ("skate ×orig", |r| r.long.skate),
+        ("skate h/s", |r| r.long.skate_h_s),
+        ("jitter ×orig", |r| r.long.jitter),
+        ("speed", |r| r.long.speed),
+        ("drift", |r| r.long.drift),
+        ("2× raw global div.", |r| r.long_raw.global),
+        ("raw skate ×orig", |r| r.long_raw.skate),
+        ("0.5× coverage %", |r| r.short.coverage * 100.0),
+        ("0.5× global div.", |r| r.short.global),
+        ("0.5× order kept", |r| r.short.order),
+        ("0.5× speed", |r| r.short.speed),
+    ];
     let work: Vec<(usize, u64)> = (0..loaded.len()).flat_map(|c| (0..seeds).map(move |s| (c, s))).collect();
     let next = AtomicUsize::new(0);
     let results = Mutex::new(vec![]);
@@ -228,39 +264,14 @@ fn main() {
                         Engine::Gan => run(motion, Config { seed, ..config.clone() }, samples, path),
                         Engine::Matching => run_matching(motion, seed, samples),
                     };
-                    println!(
-                        "{name} seed {seed}: {:.1} s ({:.1} s CPU); floor {:.2}/{:.2}; 2x cov {:.1}% div {:.2}/{:.2} order {:.2} ends {:.2} inter {:.2} skate {:.2} jitter {:.2} speed {:.2} drift {:.2} (raw div {:.2} order {:.2} skate {:.2}); 0.5x cov {:.1}% div {:.2}/{:.2} order {:.2} speed {:.2}",
-                        r.train_s, r.train_cpu_s, r.floor.global, r.floor.local, r.long.coverage * 100.0, r.long.global, r.long.local, r.long.order, r.long.ends, r.inter, r.long.skate, r.long.jitter, r.long.speed, r.long.drift,
-                        r.long_raw.global, r.long_raw.order, r.long_raw.skate, r.short.coverage * 100.0, r.short.global, r.short.local, r.short.order, r.short.speed
-                    );
+                    let cells: Vec<String> = columns.iter().map(|(label, f)| format!("{label} {:.2}", f(&r))).collect();
+                    println!("{name} seed {seed}: {}", cells.join(", "));
                     results.lock().unwrap().push((clip, r));
                 }
             });
         }
     });
     let results = results.into_inner().unwrap();
-    type Column = (&'static str, fn(&Run) -> f64);
-    let columns: [Column; 19] = [
-        ("training CPU s", |r| r.train_cpu_s),
-        ("floor global div.", |r| r.floor.global),
-        ("floor local div.", |r| r.floor.local),
-        ("2× coverage %", |r| r.long.coverage * 100.0),
-        ("2× global div.", |r| r.long.global),
-        ("2× local div.", |r| r.long.local),
-        ("2× order kept", |r| r.long.order),
-        ("2× ends copied", |r| r.long.ends),
-        ("inter-sample", |r| r.inter),
-        ("skate ×orig", |r| r.long.skate),
-        ("jitter ×orig", |r| r.long.jitter),
-        ("speed", |r| r.long.speed),
-        ("drift", |r| r.long.drift),
-        ("2× raw global div.", |r| r.long_raw.global),
-        ("raw skate ×orig", |r| r.long_raw.skate),
-        ("0.5× coverage %", |r| r.short.coverage * 100.0),
-        ("0.5× global div.", |r| r.short.global),
-        ("0.5× order kept", |r| r.short.order),
-        ("0.5× speed", |r| r.short.speed),
-    ];
     println!("\n| clip | {} |", columns.map(|c| c.0).join(" | "));
     println!("|---|{}", "---:|".repeat(columns.len()));
     for (c, (name, _)) in loaded.iter().enumerate() {
