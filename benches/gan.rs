@@ -127,9 +127,9 @@ fn main() {
         walk.features.template.fps()
     );
     let flex = Device::flex();
-    let wgpu = motif_gan::device::wgpu().map(|(d, name)| {
-        println!("wgpu adapter: {name}");
-        d
+    let wgpu = motif_gan::device::wgpu().map(|gpu| {
+        println!("wgpu adapter: {}", gpu.adapter);
+        gpu.device
     });
     let per_preset = |name: &str, device: &Device| {
         for preset in [Preset::Fast, Preset::Balanced, Preset::Quality] {

@@ -1,6 +1,7 @@
 //! The app's only door to the GAN: presets, a chunked trainer, and the trained model. Everything
 //! behind it is the `gan` module's public API; the UI sees plain numbers and motions.
 
+use super::compute::Compute;
 use crate::protocol::{Point, Status};
 use burn::prelude::Device;
 use motif_gan::{self as gan, Config, Preset, Trainer};
@@ -29,14 +30,18 @@ pub struct TrainingRun {
 }
 
 impl TrainingRun {
-    /// `feet` names the contact joints; none: those found from the motion.
-    pub fn start(motion: &Motion, preset: &str, feet: Option<Vec<String>>, device: &Device) -> Result<TrainingRun, String> {
+    /// `feet` names the contact joints; none: those found from the motion. Refused with a sentence
+    /// where the clip's buffers cannot fit the GPU.
+    pub fn start(motion: &Motion, preset: &str, feet: Option<Vec<String>>, compute: &Compute) -> Result<TrainingRun, String> {
         let config = config(preset)?;
         if let Some(unknown) = feet.iter().flatten().find(|name| motion.skeleton.find(name).is_none()) {
             return Err(format!("the clip has no joint named {unknown:?} to stand on"));
         }
         let prepared = gan::Prepared::new(motion, FeatureOptions { feet, ..FeatureOptions::default() })?;
-        let trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| e.to_string())?;
+        if let Some(limit) = compute.max_buffer {
+            prepared.check_training(&config, limit)?;
+        }
+        let trainer = Trainer::new(prepared.train_data(), config, &compute.device).map_err(|e| e.to_string())?;
         Ok(TrainingRun { trainer, prepared, last_losses: gan::Losses::default() })
     }
 
@@ -86,9 +91,13 @@ impl TrainedModel {
         self.0.gan.generators.len()
     }
 
-    pub async fn generate(&self, device: &Device, frames: usize, seed: u64, structure: usize) -> Result<Motion, String> {
+    /// Refused with a sentence, before anything is allocated, where the output cannot fit the GPU.
+    pub async fn generate(&self, compute: &Compute, frames: usize, seed: u64, structure: usize) -> Result<Motion, String> {
+        if let Some(limit) = compute.max_buffer {
+            self.0.check_generation(frames, limit)?;
+        }
         let options = gan::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
-        self.0.generate_async(device, frames, &options).await
+        self.0.generate_async(&compute.device, frames, &options).await
     }
 
     /// The contact joints it was trained with, where they were chosen rather than found.

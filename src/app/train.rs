@@ -38,7 +38,7 @@ pub async fn run(
     report: impl Fn(Event),
 ) -> Result<Finished, String> {
     let mut compute = compute.clone();
-    let mut training = TrainingRun::start(motion, preset, feet, &compute.device)?;
+    let mut training = TrainingRun::start(motion, preset, feet, &compute)?;
     let mut slice_start = dom::now_ms();
     let mut last_report = f64::MIN;
     let mut moved = None;

@@ -145,7 +145,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
             };
             spawn_local(async move {
                 let start = dom::now_ms();
-                match model.generate(&compute.device, frames, seed, structure).await {
+                match model.generate(&compute, frames, seed, structure).await {
                     Ok(motion) => answer(
                         id,
                         Reply::Generated { bvh: bvh::write(&motion.to_bvh()), seed, structure, millis: dom::now_ms() - start },

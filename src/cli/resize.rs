@@ -101,14 +101,15 @@ pub fn run(args: Args) -> Result<(), Failure> {
 
 /// Trains (or loads) a model for `motion` and generates `frames` frames with it.
 pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Motion, Failure> {
-    let device = match args.device {
-        DeviceArg::Flex => burn::prelude::Device::flex(),
+    // A GPU refuses a buffer past its limit: what cannot fit is refused before training.
+    let (device, max_buffer) = match args.device {
+        DeviceArg::Flex => (burn::prelude::Device::flex(), None),
         DeviceArg::Wgpu => {
-            let (device, adapter) = motif_gan::device::wgpu().map_err(Failure)?;
+            let gpu = motif_gan::device::wgpu().map_err(Failure)?;
             if args.verbose {
-                eprintln!("wgpu adapter: {adapter}");
+                eprintln!("wgpu adapter: {}", gpu.adapter);
             }
-            device
+            (gpu.device, Some(gpu.max_buffer))
         }
     };
     let model = match &args.model {
@@ -117,9 +118,12 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
             let model = Model::from_bytes(&bytes).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
             model.check_skeleton(&motion.skeleton).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
             check_structure(args.keep_structure, model.gan.generators.len())?;
+            if let Some(limit) = max_buffer {
+                model.check_generation(frames, limit).map_err(Failure)?;
+            }
             model
         }
-        None => train(motion, args, &device)?,
+        None => train(motion, (frames, max_buffer), args, &device)?,
     };
     if let Some(path) = &args.save_model {
         std::fs::write(path, model.to_bytes()).map_err(|e| Failure::io(path, e))?;
@@ -128,7 +132,13 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
     model.generate(&device, frames, &options).map_err(Failure)
 }
 
-fn train(motion: &Motion, args: &GanArgs, device: &burn::prelude::Device) -> Result<Model, Failure> {
+/// `output`: the frames to generate after, and the GPU's buffer limit if there is one.
+fn train(
+    motion: &Motion,
+    output: (usize, Option<u64>),
+    args: &GanArgs,
+    device: &burn::prelude::Device,
+) -> Result<Model, Failure> {
     if let Some(unknown) = args.feet.iter().flatten().find(|name| motion.skeleton.find(name).is_none()) {
         return Err(Failure::flag("feet", format!("the clip has no joint named {unknown:?} (see motif inspect)")));
     }
@@ -136,6 +146,10 @@ fn train(motion: &Motion, args: &GanArgs, device: &burn::prelude::Device) -> Res
     let prepared = Prepared::new(motion, options).map_err(Failure)?;
     let preset = args.preset;
     let config = Config { seed: args.seed, ..Config::preset(preset) };
+    if let (frames, Some(limit)) = output {
+        prepared.check_training(&config, limit).map_err(Failure)?;
+        prepared.check_generation(&config, frames, limit).map_err(Failure)?;
+    }
     let mut trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| Failure(e.to_string()))?;
     check_structure(args.keep_structure, trainer.lengths().len())?;
     if args.verbose {

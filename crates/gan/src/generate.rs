@@ -1,7 +1,7 @@
 //! Generation from a trained pyramid: one pass, fresh noise at every level as in training.
 
 use super::model::Gan;
-use super::nets::{PAD, read_async, upload};
+use super::nets::{read_async, upload};
 use super::pyramid;
 use super::rng::{Draws, Rng};
 use super::train::{Upsampler, residual, scaled};
@@ -34,19 +34,13 @@ impl Gan {
             return Err(format!("cannot generate {frames} frames (at least 2)"));
         }
         let start = keep_structure.min(self.generators.len() - 1);
-        let margin = if start == 0 && frames > self.frames() { self.edge_margin() } else { 0 };
-        let targets = pyramid::target_lengths(&self.lengths, frames + 2 * margin);
+        let run = if start == 0 { pyramid::generated_frames(&self.lengths, self.hidden.len() + 1, frames) } else { frames };
+        let margin = (run - frames) / 2;
+        let targets = pyramid::target_lengths(&self.lengths, run);
         let mut rng = Rng::new(seed);
         let noise = scaled(&rng.noise_map(self.channels, targets[start]), self.amplitudes[start]);
         let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await?;
         Ok(out[margin * self.channels..(margin + frames) * self.channels].to_vec())
-    }
-
-    /// Output frames within reach of the coarsest generator's view of a sequence end: its
-    /// receptive half-width (`PAD` per layer) in coarsest frames, brought to the clip's rate.
-    fn edge_margin(&self) -> usize {
-        let half_width = (self.generator_widths().len() - 1) * PAD;
-        (half_width as f64 * self.frames() as f64 / self.lengths[0] as f64).ceil() as usize
     }
 
     /// The pyramid's reconstruction of the original from the fixed noise map z*.

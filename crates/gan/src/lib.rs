@@ -10,7 +10,7 @@
 //! ```no_run
 //! # async fn demo(motion: motif_motion::Motion) -> Result<(), String> {
 //! use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
-//! let device = burn::prelude::Device::flex(); // or motif_gan::device::wgpu_async().await?.0
+//! let device = burn::prelude::Device::flex(); // or motif_gan::device::wgpu_async().await?.device
 //! let prepared = Prepared::new(&motion, Default::default())?;
 //! let mut trainer = Trainer::new(prepared.train_data(), Config::preset(Preset::Balanced), &device)
 //!     .map_err(|e| e.to_string())?;
@@ -29,6 +29,7 @@ pub mod config;
 pub mod contact;
 pub mod device;
 pub mod drift;
+pub mod fit;
 pub mod footfix;
 pub mod generate;
 pub mod losses;

@@ -251,7 +251,7 @@ impl Model {
         working_frames(self.gan.frames(), self.features.template.frame_time, self.input_frame_time)
     }
 
-    fn working_frames(&self, frames: usize) -> usize {
+    pub(crate) fn working_frames(&self, frames: usize) -> usize {
         working_frames(frames, self.input_frame_time, self.features.template.frame_time)
     }
 }

@@ -1,6 +1,8 @@
 //! The temporal pyramid on plain channel-major matrices (`channels × frames`): level lengths,
 //! linear resampling in time, and per-level noise amplitudes.
 
+use super::nets::PAD;
+
 /// Level lengths from coarsest to finest, as GANimator builds them: `int(T · ratio)`, then
 /// `int(l · growth)` (+1 when that does not grow) while below `T`; the last level is `T`.
 pub fn level_lengths(frames: usize, coarsest_ratio: f32, growth: f32) -> Vec<usize> {
@@ -25,6 +27,20 @@ pub fn target_lengths(lengths: &[usize], target: usize) -> Vec<usize> {
     let mut out: Vec<usize> = lengths.iter().map(|&l| ((l as f64 * target as f64 / finest).round() as usize).max(2)).collect();
     *out.last_mut().unwrap() = target;
     out
+}
+
+/// Output frames within reach of the coarsest generator's view of a sequence end: its receptive
+/// half-width (`PAD` per layer of `layers`) in coarsest frames, brought to the finest level's rate.
+pub fn edge_margin(lengths: &[usize], layers: usize) -> usize {
+    let finest = *lengths.last().unwrap();
+    ((layers * PAD) as f64 * finest as f64 / lengths[0] as f64).ceil() as usize
+}
+
+/// The length a generation of `frames` from noise runs at: an expansion runs [`edge_margin`]
+/// longer at each end (cut off afterwards).
+pub fn generated_frames(lengths: &[usize], layers: usize, frames: usize) -> usize {
+    let margin = if frames > *lengths.last().unwrap() { edge_margin(lengths, layers) } else { 0 };
+    frames + 2 * margin
 }
 
 /// Where each of the `to` output frames of a `from → to` linear resampling in time reads: two
