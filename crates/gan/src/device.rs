@@ -125,9 +125,7 @@ mod tests {
             pollster::block_on(trainer.step(20)).unwrap();
         }
         let model = prepared.into_model(trainer.finish().unwrap());
-        // 8× of the length the model knows: 2752 frames at 120 fps train as 688 at 30 fps, which
-        // stand for 2749 (the range check refuses 8 × 2752 by that rounding: a bug of its own).
-        let frames = 8 * model.input_frames();
+        let frames = 8 * motion.frames();
         assert_eq!(model.check_generation(frames, max_buffer), Ok(()));
         let out = model.generate(&gpu, frames, &GenerateOptions::default()).unwrap();
         assert_eq!(out.frames(), frames);

@@ -177,10 +177,14 @@ impl Default for GenerateOptions {
 impl Model {
     /// A new motion of exactly `frames` frames at the input's frame rate, on the input skeleton.
     pub async fn generate_async(&self, device: &Device, frames: usize, options: &GenerateOptions) -> Result<Motion, String> {
-        // Checked at the working rate: the clip's length at the input rate is only known to within
-        // the rounding of the rate change, and 8× of it must not be refused for that.
+        // Checked at the working rate, where the clip's last partial frame was dropped (2752 frames
+        // at 120 fps train as 688 at 30, which stand for 2749): 8× of the user's clip may be up to
+        // 8 working frames past 8× of the model's, and must not be refused for that.
         let work = self.working_frames(frames).max(2);
-        if !motif_motion::length::allowed(self.gan.frames()).contains(&work) {
+        let allowed = motif_motion::length::allowed(self.gan.frames());
+        let resampled = self.input_frame_time != self.features.template.frame_time;
+        let slack = if resampled { motif_motion::length::MAX_RATIO as usize } else { 0 };
+        if work < *allowed.start() || work > allowed.end() + slack {
             return Err(format!(
                 "{frames} frames is outside 0.25×–8× of the clip ({} frames at the input rate)",
                 self.input_frames()
