@@ -9,7 +9,9 @@
 //! (a continuous spin counts on past ±180° instead of jumping by 360°). A joint with fewer than
 //! three rotation channels keeps only rotations about its axes; a repeated axis channel is
 //! written as 0 (it composes to the identity). Translations of joints without position channels
-//! are not written (BVH has nowhere to put them).
+//! are not written (BVH has nowhere to put them). A root's OFFSET is written as 0 along the axes
+//! its position channels give: readers differ on whether those channels replace the OFFSET
+//! (Blender, Motif) or add to it (three.js), and with 0 every reader places the root alike.
 
 use super::rotation::{EulerOrder, axis_dquat, euler_candidates_near};
 use super::{Motion, Skeleton};
@@ -106,7 +108,13 @@ impl Motion {
                 }
             }
         }
-        Bvh { joints: joints.clone(), frame_time: self.frame_time, channels_per_frame, values, warnings: Vec::new() }
+        let mut joints = joints.clone();
+        for (joint, map) in joints.iter_mut().zip(&maps).filter(|(j, _)| j.parent.is_none()) {
+            for &(axis, _) in &map.translation {
+                joint.offset[axis] = 0.0;
+            }
+        }
+        Bvh { joints, frame_time: self.frame_time, channels_per_frame, values, warnings: Vec::new() }
     }
 }
 
@@ -161,7 +169,9 @@ mod tests {
     fn writes_back_the_same_values() {
         let bvh = sample_bvh(40);
         let back = Motion::from_bvh(&bvh).to_bvh();
-        assert_eq!(back.joints, bvh.joints);
+        // The root's OFFSET (0, 10, 0) is given by its position channels, so it is written as 0.
+        assert_eq!(back.joints[0].offset, Vec3::ZERO);
+        assert_eq!(back.joints[1..], bvh.joints[1..]);
         assert_eq!(back.channels_per_frame, bvh.channels_per_frame);
         assert_eq!(back.frame_time, bvh.frame_time);
         for (a, b) in back.values.iter().zip(&bvh.values) {

@@ -70,7 +70,12 @@ fn to_bvh_gives_back_the_file() {
     for (name, bvh) in shared_files() {
         let motion = Motion::from_bvh(&bvh);
         let written = motion.to_bvh();
-        assert_eq!(written.joints, bvh.joints, "{name}");
+        // The same hierarchy, but for a root OFFSET that its position channels give (`convert`).
+        let mut joints = bvh.joints.clone();
+        for axis in joints[0].channels.iter().filter(|c| !c.is_rotation()).map(|c| c.axis()).collect::<Vec<_>>() {
+            joints[0].offset[axis] = 0.0;
+        }
+        assert_eq!(written.joints, joints, "{name}");
         assert_eq!((written.channels_per_frame, written.frame_time), (bvh.channels_per_frame, bvh.frame_time));
         let again = Motion::from_bvh(&written);
         let error = max_error(&motion, &again);
