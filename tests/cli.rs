@@ -360,3 +360,60 @@ fn a_bvh_file_given_as_a_model_is_refused_in_one_line() {
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     assert!(stderr.starts_with(&format!("{}: ", path.display())), "{stderr}");
 }
+
+#[test]
+fn export_picks_the_format_from_the_extension_or_the_flag() {
+    let input = scratch("tiny-export.bvh");
+    std::fs::write(&input, TINY).unwrap();
+    let input = input.to_str().unwrap();
+    let glb = scratch("tiny.glb");
+    let out = motif(&["export", input, "-o", glb.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("glTF (.glb), 2 joints, 2 frames"), "{stdout}");
+    assert_eq!(&std::fs::read(&glb).unwrap()[..4], b"glTF");
+
+    let table = scratch("tiny.txt");
+    let out = motif(&["export", input, "-o", table.to_str().unwrap(), "--format", "csv", "--unit", "m"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&table).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "frame,time,Hips_x,Hips_y,Hips_z,LeftFoot_x,LeftFoot_y,LeftFoot_z");
+    // Frame 1: the root at (1, 5, 0) in metres, the foot at its offset from there.
+    assert_eq!(lines[1], "0,0.000000,0.000000,5.000000,0.000000,1.000000,0.000000,0.000000");
+    assert!(lines[2].starts_with("1,0.033333,1.000000,5.000000,0.000000,"), "{}", lines[2]);
+
+    let bvh = scratch("tiny-again.BVH");
+    assert!(motif(&["export", input, "-o", bvh.to_str().unwrap()]).status.success());
+    assert_eq!(motif_bvh::read(&std::fs::read_to_string(&bvh).unwrap()).unwrap().frames(), 2);
+}
+
+#[test]
+fn export_refuses_an_unknown_extension() {
+    let out = scratch("clip.obj");
+    assert_eq!(
+        refusal(&["export", "{}", "-o", out.to_str().unwrap()]),
+        format!(
+            "{}: cannot tell the format from the extension 'obj': name the file .glb, .csv or .bvh, or give --format",
+            out.display()
+        )
+    );
+}
+
+#[test]
+fn export_refuses_an_unknown_format_or_unit() {
+    let out = scratch("clip.glb");
+    let format = refusal(&["export", "{}", "-o", out.to_str().unwrap(), "--format", "fbx"]);
+    assert!(format.contains("--format") && format.contains("'fbx' is not one of bvh, glb, csv"), "{format}");
+    let unit = refusal(&["export", "{}", "-o", out.to_str().unwrap(), "--unit", "ft"]);
+    assert!(unit.contains("--unit") && unit.contains("'ft' is not one of m, dm, cm, mm, in"), "{unit}");
+}
+
+#[test]
+fn export_names_the_file_it_cannot_read_or_write() {
+    let out = scratch("never.glb");
+    let missing = motif(&["export", "/nonexistent/clip.bvh", "-o", out.to_str().unwrap()]);
+    assert!(!missing.status.success());
+    assert!(String::from_utf8(missing.stderr).unwrap().starts_with("/nonexistent/clip.bvh: "));
+    assert!(refusal(&["export", "{}", "-o", "/nonexistent/dir/clip.glb"]).starts_with("/nonexistent/dir/clip.glb: "));
+}

@@ -5,6 +5,7 @@
 mod compare;
 mod demo;
 mod eval;
+mod export;
 mod filmstrip;
 mod inspect;
 pub mod resize;
@@ -30,6 +31,8 @@ enum Command {
     Resize(resize::Args),
     /// Print every quality metric of RESULT against ORIGINAL.
     Eval(eval::Args),
+    /// Write a clip as animated glTF (.glb), CSV of world joint positions per frame, or BVH.
+    Export(export::Args),
     /// Run every method on one clip and print a markdown table of metrics and wall times.
     Compare(compare::Args),
     /// Write the synthetic demo dance (a seeded sequence of distinct moves), or a synthetic creature's walk, as a BVH file.
@@ -71,6 +74,7 @@ pub fn main() -> ExitCode {
         Command::Convert(args) => inspect::convert(args),
         Command::Resize(args) => resize::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Export(args) => export::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Demo(args) => demo::run(args),
         Command::Filmstrip(args) => filmstrip::run(args),

@@ -5,6 +5,7 @@
 //! BVH says nothing about units and allows any up axis; glTF wants metres and +Y up. Both exports
 //! go through one [`Conversion`]: the clip's up axis ([`Motion::up_axis`]) turned to +Y, and its
 //! unit guessed from the skeleton's height ([`Unit::guess`]) unless the caller names it.
+//! [`Format`] names every file a result downloads as, BVH included, for the CLI and the app alike.
 
 mod csv;
 mod glb;
@@ -14,6 +15,58 @@ pub use glb::glb;
 
 use glam::{Quat, Vec3};
 use motif_motion::Motion;
+
+/// A file a clip can be written as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Bvh,
+    Glb,
+    Csv,
+}
+
+impl Format {
+    pub const ALL: [Format; 3] = [Format::Bvh, Format::Glb, Format::Csv];
+
+    /// The name the CLI takes, also the file extension.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Bvh => "bvh",
+            Format::Glb => "glb",
+            Format::Csv => "csv",
+        }
+    }
+
+    /// What a menu shows.
+    pub fn label(self) -> &'static str {
+        match self {
+            Format::Bvh => "BVH",
+            Format::Glb => "glTF (.glb)",
+            Format::Csv => "CSV (joint positions)",
+        }
+    }
+
+    pub fn mime(self) -> &'static str {
+        match self {
+            Format::Bvh => "text/plain",
+            Format::Glb => "model/gltf-binary",
+            Format::Csv => "text/csv",
+        }
+    }
+
+    /// The format a name or file extension stands for, in any case (`GLB`, `csv`).
+    pub fn parse(name: &str) -> Option<Format> {
+        Format::ALL.into_iter().find(|f| f.name().eq_ignore_ascii_case(name))
+    }
+
+    /// `motion` as this format's bytes; the BVH keeps the clip's own units and axes.
+    pub fn write(self, motion: &Motion, conversion: Conversion) -> Result<Vec<u8>, String> {
+        match self {
+            Format::Bvh => Ok(motif_bvh::write(&motion.to_bvh()).into_bytes()),
+            Format::Glb => glb(motion, conversion),
+            Format::Csv => Ok(csv(motion, conversion).into_bytes()),
+        }
+    }
+}
 
 /// A length unit a BVH file may be written in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
