@@ -5,6 +5,8 @@ cd "$(dirname "$0")/.."
 
 need_apt=()
 command -v blender >/dev/null || need_apt+=(blender)
+# Blender's glTF importer imports numpy (Debian's Blender runs on the system Python).
+dpkg -s python3-numpy >/dev/null 2>&1 || need_apt+=(python3-numpy)
 [ -e /usr/share/vulkan/icd.d/lvp_icd.x86_64.json ] || ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1 || need_apt+=(mesa-vulkan-drivers)
 ldconfig -p | grep -q libvulkan.so.1 || need_apt+=(libvulkan1)
 if [ ${#need_apt[@]} -gt 0 ]; then

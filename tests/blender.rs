@@ -1,10 +1,12 @@
-//! Blender as the real client: a BVH that Motif writes must import into Blender with the joints
-//! where Motif's FK puts them. Runs only when `blender` is on PATH (skipped with a message
+//! Blender as the real client: a BVH or .glb that Motif writes must import into Blender with the
+//! joints where Motif's FK puts them. Runs only when `blender` is on PATH (skipped with a message
 //! otherwise); each shared file that is absent is skipped with a message.
 
+use glam::Vec3;
 use motif_bvh as bvh;
+use motif_export::{Conversion, glb};
 use motif_motion::Motion;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Imports `argv[-2]` with Blender's own BVH importer at its default axis conversion and scale,
@@ -32,44 +34,91 @@ fn on_path(program: &str) -> bool {
     std::env::var_os("PATH").is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join(program).is_file()))
 }
 
-/// Writes `motion` with Motif, imports it into Blender and returns the largest distance between
-/// Blender's joint positions and Motif's FK, in skeleton heights, with the number compared.
-fn blender_error(motion: &Motion) -> (f32, usize) {
-    let file: PathBuf = std::env::temp_dir().join(format!("motif-blender-{}.bvh", std::process::id()));
-    std::fs::write(&file, bvh::write(&motion.to_bvh())).unwrap();
+/// Imports `argv[-3]` with Blender's glTF importer at its defaults (Y up becomes Z up) after setting
+/// the scene's rate to `argv[-1]` fps (the importer turns times into frames at that rate), and
+/// prints the armature's world head positions for the frames in `argv[-2]` as `SCRIPT` does.
+const GLTF_SCRIPT: &str = r#"
+import sys, bpy
+path, frames, fps = sys.argv[-3], [int(f) for f in sys.argv[-2].split(',')], int(sys.argv[-1])
+scene = bpy.context.scene
+scene.render.fps = fps
+bpy.ops.import_scene.gltf(filepath=path)
+armature = next(o for o in scene.objects if o.type == 'ARMATURE')
+first, last = armature.animation_data.action.frame_range
+print('MOTIF frames', int(first), int(last))
+for f in frames:
+    scene.frame_set(int(first) + f)
+    for bone in armature.pose.bones:
+        p = armature.matrix_world @ bone.head
+        print('MOTIF', f, bone.name, repr(p.x), repr(p.y), repr(p.z))
+"#;
+
+/// Frames worth looking at: the first two, one past the start, the middle and the last.
+fn sample_frames(motion: &Motion) -> [usize; 5] {
     let last = motion.frames() - 1;
-    let frames = [0, 1, 17.min(last), last / 2, last];
-    let list = frames.map(|f| f.to_string()).join(",");
+    [0, 1, 17.min(last), last / 2, last]
+}
+
+/// Runs `script` in Blender on `file` (removed afterwards) with `args`; returns the frame count of
+/// the imported action and every `(frame, bone, position)` it printed, turned back from Blender's
+/// Z up to the Y up both importers converted from: (x, y, z) → (x, z, −y).
+fn blender(script: &str, file: &Path, args: &[String]) -> (usize, Vec<(usize, String, Vec3)>) {
     let output = Command::new("blender")
-        .args(["-b", "--factory-startup", "--python-expr", SCRIPT, "--"])
-        .arg(&file)
-        .arg(&list)
+        .args(["-b", "--factory-startup", "--python-expr", script, "--"])
+        .arg(file)
+        .args(args)
         .output()
         .expect("blender runs");
-    std::fs::remove_file(&file).ok();
+    std::fs::remove_file(file).ok();
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "blender failed:\n{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
 
     let range = stdout.lines().find_map(|l| l.strip_prefix("MOTIF frames ")).expect("Blender printed its frame range");
     let range: Vec<usize> = range.split(' ').map(|v| v.parse().unwrap()).collect();
-    assert_eq!(range[1] - range[0] + 1, motion.frames(), "Blender's action covers every frame");
-
-    let skeleton = &motion.skeleton;
-    let positions = motion.world_positions();
-    let mut worst = 0.0f32;
-    let mut compared = 0;
+    let mut points = Vec::new();
     for line in stdout.lines().filter_map(|l| l.strip_prefix("MOTIF ")).filter(|l| !l.starts_with("frames")) {
         let fields: Vec<&str> = line.split(' ').collect();
-        let frame: usize = fields[0].parse().unwrap();
-        let joint = skeleton.find(fields[1]).unwrap_or_else(|| panic!("Blender bone {} is no joint", fields[1]));
         let [x, y, z] = [2, 3, 4].map(|n| fields[n].parse::<f32>().unwrap());
-        // The importer's default axis conversion turns BVH's Y-up into Blender's Z-up: (x, −z, y).
-        let blender_in_bvh_axes = glam::Vec3::new(x, z, -y);
-        worst = worst.max(blender_in_bvh_axes.distance(positions[frame * skeleton.len() + joint]));
-        compared += 1;
+        points.push((fields[0].parse().unwrap(), fields[1].to_string(), Vec3::new(x, z, -y)));
     }
-    assert_eq!(compared, frames.len() * skeleton.len(), "every joint at every frame compared");
-    (worst / skeleton.height(), compared)
+    (range[1] - range[0] + 1, points)
+}
+
+/// The largest distance between Blender's joints and `expected` (row-major `frames × joints`), in
+/// skeleton heights `height`, with the number compared.
+fn worst(motion: &Motion, frames: usize, points: &[(usize, String, Vec3)], expected: &[Vec3], height: f32) -> (f32, usize) {
+    assert_eq!(frames, motion.frames(), "Blender's action covers every frame");
+    let skeleton = &motion.skeleton;
+    let mut worst = 0.0f32;
+    for (frame, bone, p) in points {
+        let joint = skeleton.find(bone).unwrap_or_else(|| panic!("Blender bone {bone} is no joint"));
+        worst = worst.max(p.distance(expected[frame * skeleton.len() + joint]));
+    }
+    assert_eq!(points.len(), sample_frames(motion).len() * skeleton.len(), "every joint at every frame compared");
+    (worst / height, points.len())
+}
+
+/// Writes `motion` with Motif, imports it into Blender and returns the largest distance between
+/// Blender's joint positions and Motif's FK, in skeleton heights, with the number compared.
+fn blender_error(motion: &Motion) -> (f32, usize) {
+    let file: PathBuf = std::env::temp_dir().join(format!("motif-blender-{}.bvh", std::process::id()));
+    std::fs::write(&file, bvh::write(&motion.to_bvh())).unwrap();
+    let list = sample_frames(motion).map(|f| f.to_string()).join(",");
+    let (frames, points) = blender(SCRIPT, &file, &[list]);
+    worst(motion, frames, &points, &motion.world_positions(), motion.skeleton.height())
+}
+
+/// The same for the .glb Motif exports, against Motif's FK in glTF's metres and Y up.
+fn blender_gltf_error(motion: &Motion) -> (f32, usize, usize) {
+    let file: PathBuf = std::env::temp_dir().join(format!("motif-blender-{}.glb", std::process::id()));
+    let conversion = Conversion::of(motion);
+    let bytes = glb(motion, conversion).unwrap();
+    std::fs::write(&file, &bytes).unwrap();
+    let list = sample_frames(motion).map(|f| f.to_string()).join(",");
+    let (frames, points) = blender(GLTF_SCRIPT, &file, &[list, format!("{}", motion.fps().round())]);
+    let height = motion.skeleton.height() * conversion.unit.metres();
+    let (error, compared) = worst(motion, frames, &points, &conversion.world_positions(motion), height);
+    (error, compared, bytes.len())
 }
 
 #[test]
@@ -86,5 +135,22 @@ fn blender_imports_what_motif_writes() {
         let (error, compared) = blender_error(&motion);
         println!("{file} at 30 fps: Blender vs Motif FK, {compared} joint positions, max error {error:.2e} × height");
         assert!(error <= 1e-3, "{file}: Blender's joints are {error} heights off");
+    }
+}
+
+#[test]
+fn blender_imports_the_gltf_motif_exports() {
+    if !on_path("blender") {
+        motif_testdata::absent("blender on PATH (scripts/setup-test.sh installs it)");
+        return;
+    }
+    // Every shared clip at 30 fps (Blender's rate is a whole number of frames per second).
+    for (name, text) in motif_testdata::all() {
+        let motion = Motion::from_bvh(&bvh::read(&text).unwrap()).resample_fps(30.0);
+        let (error, compared, size) = blender_gltf_error(&motion);
+        println!(
+            "{name} at 30 fps: .glb {size} bytes; Blender vs Motif FK, {compared} joint positions, max error {error:.2e} × height"
+        );
+        assert!(error <= 1e-3, "{name}: Blender's joints are {error} heights off");
     }
 }
