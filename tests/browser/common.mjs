@@ -153,3 +153,128 @@ export async function generate(page, seed) {
   await page.click('#generate');
   await page.waitForFunction((s) => document.querySelector('#result-info')?.textContent.includes(`seed ${s},`), seed);
 }
+
+/** The `motif` binary the browser build made (scripts/test-browser.sh builds it). */
+export function motifBinary() {
+  return join(process.env.CARGO_TARGET_DIR ?? join(ROOT, 'target'), 'release', 'motif');
+}
+
+/** Motif's own FK of a clip, read from its CSV export: `{ times, positions }`, positions per frame
+ * as [x, y, z] per joint in metres and Y up. */
+export function readPositionsCsv(text) {
+  const rows = text.trim().split('\n').slice(1).map((line) => line.split(',').map(Number));
+  return {
+    times: rows.map((r) => r[1]),
+    positions: rows.map((r) => Array.from({ length: (r.length - 2) / 3 }, (_, j) => r.slice(2 + 3 * j, 5 + 3 * j))),
+  };
+}
+
+/** Frames worth looking at in a clip of `count`: the first two, one past the start, the middle, the last. */
+export function sampleFrames(count) {
+  return [...new Set([0, 1, 17, Math.floor((count - 1) / 2), count - 1].map((f) => Math.min(f, count - 1)))];
+}
+
+const THREE_ORIGIN = 'http://three.test';
+
+/** three.js as an app uses it: loads `glb` with GLTFLoader (played by an AnimationMixer) and `bvh`
+ * with BVHLoader (its tracks evaluated at each key), in `browser`; returns the world joint
+ * positions of each at `frames` (BVH: in the file's units and axes), joints in file order. */
+export async function threePositions(browser, { glb, bvh, frames }) {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  const files = { '/clip.glb': glb, '/clip.bvh': bvh };
+  const importmap = { imports: { three: '/three/build/three.module.js', 'three/addons/': '/three/examples/jsm/' } };
+  await page.route(`${THREE_ORIGIN}/**`, (route) => {
+    const path = new URL(route.request().url()).pathname;
+    if (path === '/') {
+      const html = `<!doctype html><script type="importmap">${JSON.stringify(importmap)}</script>`;
+      return route.fulfill({ contentType: 'text/html', body: html });
+    }
+    if (path.startsWith('/three/')) {
+      return route.fulfill({ contentType: 'text/javascript', path: join(ROOT, 'node_modules', path) });
+    }
+    return files[path] ? route.fulfill({ path: files[path] }) : route.fulfill({ status: 404 });
+  });
+  await page.goto(`${THREE_ORIGIN}/`);
+  try {
+    return await page.evaluate(async (frames) => {
+      const THREE = await import('three');
+      const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+      const { BVHLoader } = await import('three/addons/loaders/BVHLoader.js');
+      const at = (objects, root) => {
+        root.updateMatrixWorld(true);
+        return objects.map((o) => o.getWorldPosition(new THREE.Vector3()).toArray());
+      };
+
+      const gltf = await new GLTFLoader().loadAsync('/clip.glb');
+      // Nodes in file order (the joints'), whatever names three.js gave them.
+      const nodes = await gltf.parser.getDependencies('node');
+      const mixer = new THREE.AnimationMixer(gltf.scene);
+      const clip = gltf.animations[0];
+      const action = mixer.clipAction(clip).setLoop(THREE.LoopOnce, 1);
+      action.clampWhenFinished = true;
+      action.play();
+      const glb = frames.map((f) => {
+        mixer.setTime(clip.tracks[0].times[f]);
+        return at(nodes, gltf.scene);
+      });
+
+      // Each track by hand: three.js' track names cannot hold the dots some joint names have.
+      const loaded = await new BVHLoader().loadAsync('/clip.bvh');
+      const bones = loaded.skeleton.bones.filter((b) => b.name !== 'ENDSITE');
+      const byName = new Map(bones.map((b) => [b.name, b]));
+      const tracks = loaded.clip.tracks.map((t) => {
+        const dot = t.name.lastIndexOf('.');
+        return { track: t, bone: byName.get(t.name.slice(0, dot)), property: t.name.slice(dot + 1), interpolant: t.createInterpolant() };
+      });
+      const bvh = frames.map((f) => {
+        for (const { track, bone, property, interpolant } of tracks) {
+          if (bone) bone[property].fromArray(interpolant.evaluate(track.times[f]));
+        }
+        return at(bones, bones[0]);
+      });
+      return { glb, bvh, joints: { glb: nodes.length, bvh: bones.length } };
+    }, frames);
+  } finally {
+    await context.close();
+  }
+}
+
+/** The largest distance between `got` and `want` ([frame][joint][xyz]), after `map` on `got`. */
+export function maxDistance(got, want, map = (p) => p) {
+  let worst = 0;
+  got.forEach((frame, f) => frame.forEach((p, j) => {
+    const q = map(p);
+    worst = Math.max(worst, Math.hypot(q[0] - want[f][j][0], q[1] - want[f][j][1], q[2] - want[f][j][2]));
+  }));
+  return worst;
+}
+
+const METRES = { m: 1, dm: 0.1, cm: 0.01, mm: 0.001, in: 0.0254 };
+
+/** Runs `motif export INPUT -o OUTPUT`; returns how it converted: metres per unit, whether the clip
+ * was Z up, and the skeleton's height in metres (from the line it prints). */
+export function motifExport(input, output) {
+  const out = execFileSync(motifBinary(), ['export', input, '-o', output], { encoding: 'utf8' });
+  const match = out.match(/, (\w+) (?:given|guessed from the height) \(([\d.]+) units tall\), ([XYZ]) up/);
+  if (!match) return null;
+  const metres = METRES[match[1]];
+  return { metres, zUp: match[3] === 'Z', height: Number(match[2]) * metres };
+}
+
+/** three.js' world joint positions of `glb` and `bvh` against Motif's FK in `csv` at a few
+ * frames, in heights of `conversion` (from `motifExport`): `{ glb, bvh, frames, joints }`. */
+export async function threeErrors(browser, { glb, bvh, csv }, conversion) {
+  const fk = readPositionsCsv(readFileSync(csv, 'utf8'));
+  const frames = sampleFrames(fk.positions.length);
+  const seen = await threePositions(browser, { glb, bvh, frames });
+  const want = frames.map((f) => fk.positions[f]);
+  const joints = want[0].length;
+  if (seen.joints.glb !== joints || seen.joints.bvh !== joints) {
+    throw new Error(`three.js found ${seen.joints.glb} glTF nodes and ${seen.joints.bvh} BVH joints, Motif ${joints}`);
+  }
+  const { metres, zUp, height } = conversion;
+  // The file's units and axes to glTF's, as Motif converts them: Z up turned −90° about X.
+  const toGltf = ([x, y, z]) => (zUp ? [x * metres, z * metres, -y * metres] : [x * metres, y * metres, z * metres]);
+  return { glb: maxDistance(seen.glb, want) / height, bvh: maxDistance(seen.bvh, want, toGltf) / height, frames, joints };
+}

@@ -1,12 +1,13 @@
 // Drop a real clip, resize it with the tiny test preset on WebGPU (SwiftShader) and on the CPU
-// path, download the result and read it back with `motif inspect`; then check that the share link
-// reproduces the same file.
+// path, download the result and read it back with `motif inspect` (on WebGPU also as glTF and CSV,
+// loaded in three.js); then check that the share link reproduces the same file.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import {
-  CLIP, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, train, download, generate, inspectFrames,
-  responsiveness,
+  ARTIFACTS, CLIP, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, train, download, generate,
+  inspectFrames, motifExport, responsiveness, threeErrors,
 } from './common.mjs';
 
 const TARGET = 110;
@@ -42,6 +43,19 @@ for (const webgpu of [true, false]) {
       const { path, suggested } = await download(page, `result-${name}.bvh`);
       assert.equal(suggested, 'pybvh_bvh_example_mixed_orders-110f-seed5.bvh');
       assert.equal(inspectFrames(path), TARGET, 'downloaded BVH has the target frame count');
+      if (webgpu) {
+        // The format menu: the same result as glTF and CSV; three.js loads the .glb and the BVH.
+        await page.selectOption('#download-format', 'glb');
+        const glb = await download(page, `result-${name}.glb`);
+        assert.equal(glb.suggested, 'pybvh_bvh_example_mixed_orders-110f-seed5.glb');
+        await page.selectOption('#download-format', 'csv');
+        const csv = await download(page, `result-${name}.csv`);
+        const conversion = motifExport(path, join(ARTIFACTS, `result-${name}-cli.glb`));
+        const e = await threeErrors(browser, { glb: glb.path, bvh: path, csv: csv.path }, conversion);
+        console.log(`${name}: the app's result in three.js vs its CSV (Motif FK): GLTFLoader ${e.glb.toExponential(2)}, ` +
+          `BVHLoader ${e.bvh.toExponential(2)} × height`);
+        assert.ok(e.glb <= 1e-3 && e.bvh <= 1e-3, `three.js joints off by ${e.glb} (glTF), ${e.bvh} (BVH) heights`);
+      }
       await screenshot(page, `result-${name}`);
       assert.deepEqual(page.errors, []);
     } finally {
