@@ -58,6 +58,7 @@ pub enum Msg {
     Generate,
     NewVariation,
     Download,
+    Format(motif_export::Format),
     SaveModel,
     LoadModel(web_sys::File),
     ModelFile(String, Result<Vec<u8>, String>),
@@ -115,6 +116,8 @@ pub struct App {
     offered: Option<(String, Vec<u8>)>,
     losses: Vec<crate::protocol::Point>,
     result: Option<Resized>,
+    /// What Download writes the result as.
+    format: motif_export::Format,
     /// Settings changed while generating: generate again when that run ends.
     generate_again: bool,
     share_link: Option<String>,
@@ -156,6 +159,7 @@ impl Component for App {
             result: None,
             generate_again: false,
             share_link: None,
+            format: motif_export::Format::Bvh,
             compare: None,
             pending: None,
             _keys: keys,
@@ -257,9 +261,16 @@ impl Component for App {
             }
             Msg::Download => {
                 if let (Some(result), Some(name)) = (&self.result, self.result_name()) {
-                    self.report(dom::download(&name, "text/plain", result.text.as_bytes()));
+                    let format = self.format;
+                    // BVH is the worker's text as is: what is shown and shared.
+                    let bytes = match format {
+                        motif_export::Format::Bvh => Ok(result.text.as_bytes().to_vec()),
+                        _ => format.write(&result.motion, motif_export::Conversion::of(&result.motion)),
+                    };
+                    self.report(bytes.and_then(|bytes| dom::download(&name, format.mime(), &bytes)));
                 }
             }
+            Msg::Format(format) => self.format = format,
             Msg::SaveModel => {
                 if let Some(model) = &self.model {
                     let name = match &self.clip {
@@ -595,7 +606,7 @@ impl App {
     /// `<input>-<frames>f-seed<seed>.bvh`.
     fn result_name(&self) -> Option<String> {
         let (clip, result) = (self.clip.as_ref()?, self.result.as_ref()?);
-        Some(format!("{}-{}f-seed{}.bvh", clip.source.stem(), result.motion.frames(), result.seed))
+        Some(format!("{}-{}f-seed{}.{}", clip.source.stem(), result.motion.frames(), result.seed, self.format.name()))
     }
 
     /// The link that reproduces the current result, when the clip came from a link itself.

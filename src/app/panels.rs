@@ -155,6 +155,9 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
     let onstructure =
         link.callback(|e: Event| Msg::Structure(e.target_unchecked_into::<HtmlInputElement>().value_as_number() as usize));
     let levels = *levels;
+    let onformat = link.batch_callback(|e: Event| {
+        motif_export::Format::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()).map(Msg::Format)
+    });
     let share_disabled = app.clip.as_ref().is_none_or(|c| c.source.share_value().is_none()) || app.result.is_none();
     html! {
         <section id="result-panel" aria-label="Result">
@@ -180,7 +183,12 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
             }
             <div class="row">
                 <button id="download" onclick={link.callback(|_| Msg::Download)} disabled={app.result.is_none()}
-                    title="Download the result as BVH (d)">{"Download BVH"}</button>
+                    title="Download the result in the format beside (d)">{"Download"}</button>
+                <select id="download-format" aria-label="Download format" onchange={onformat}>
+                    { for motif_export::Format::ALL.map(|f| html! {
+                        <option value={f.name()} selected={f == app.format}>{f.label()}</option>
+                    }) }
+                </select>
                 <button id="save-model" onclick={link.callback(|_| Msg::SaveModel)}>{"Save model"}</button>
                 <button id="share" onclick={link.callback(|_| Msg::Share)} disabled={share_disabled}
                     title={if share_disabled { "Share links need the demo or a ?clip= URL: a dropped file stays on this computer" } else { "A link that reproduces this result" }}>
@@ -234,7 +242,7 @@ pub fn shortcuts() -> Html {
         ("f, double-click", "frame the skeleton"),
         ("g", "generate"),
         ("n", "new variation"),
-        ("d", "download BVH"),
+        ("d", "download (BVH, glTF or CSV)"),
         ("c", "compare the methods"),
         ("drag", "orbit"),
         ("right-drag, shift-drag", "pan"),
