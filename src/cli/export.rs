@@ -40,9 +40,6 @@ pub fn run(args: Args) -> Result<(), Failure> {
         }
     };
     let motion = Motion::from_bvh(&read_bvh(&args.input)?);
-    if motion.skeleton.is_empty() {
-        return Err(Failure(format!("{}: the clip has no joints to export", args.input.display())));
-    }
     let mut conversion = Conversion::of(&motion);
     let unit = match args.unit {
         Some(unit) => {
