@@ -56,7 +56,7 @@ for f in frames:
 /// Frames worth looking at: the first two, one past the start, the middle and the last.
 fn sample_frames(motion: &Motion) -> [usize; 5] {
     let last = motion.frames() - 1;
-    [0, 1, 17.min(last), last / 2, last]
+    [0, 1.min(last), 17.min(last), last / 2, last]
 }
 
 /// Runs `script` in Blender on `file` (removed afterwards) with `args`; returns the frame count of
@@ -116,6 +116,8 @@ fn blender_gltf_error(motion: &Motion) -> (f32, usize, usize) {
     std::fs::write(&file, &bytes).unwrap();
     let list = sample_frames(motion).map(|f| f.to_string()).join(",");
     let (frames, points) = blender(GLTF_SCRIPT, &file, &[list, format!("{}", motion.fps().round())]);
+    // Blender's glTF importer gives a one-key animation (a single pose) a two-frame range.
+    let frames = if motion.frames() == 1 && frames == 2 { 1 } else { frames };
     let height = motion.skeleton.height() * conversion.unit.metres();
     let (error, compared) = worst(motion, frames, &points, &conversion.world_positions(motion), height);
     (error, compared, bytes.len())
