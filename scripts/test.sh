@@ -43,7 +43,7 @@ timed lints cargo deny --locked check licenses bans sources
 # wgpu must find Mesa's lavapipe (the only Vulkan device on CI machines).
 timed native-build cargo test --release --locked --workspace --no-run
 timed tests cargo test --release --locked --workspace
-burn_free=(-p motif-bvh -p motif-motion -p motif-metrics -p motif-methods -p motif-demo -p motif-testdata)
+burn_free=(-p motif-bvh -p motif-motion -p motif-metrics -p motif-methods -p motif-demo -p motif-testdata -p motif-export)
 timed native-build cargo test --locked "${burn_free[@]}" --no-run
 timed tests cargo test --locked "${burn_free[@]}"
 
