@@ -31,7 +31,7 @@ fi
 
 command -v npm >/dev/null || apt_install nodejs npm
 if [ "$(node_modules/.bin/wasm-opt --version 2>/dev/null)" != "wasm-opt version 132 (version_132)" ] \
-  || [ ! -d node_modules/playwright-core ]; then
+  || [ ! -d node_modules/playwright-core ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   # playwright-core never downloads a browser; the tests use the system Chromium.
   PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund
 fi
