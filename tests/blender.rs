@@ -56,7 +56,7 @@ for f in frames:
 /// Frames worth looking at: the first two, one past the start, the middle and the last.
 fn sample_frames(motion: &Motion) -> [usize; 5] {
     let last = motion.frames() - 1;
-    [0, 1, 17.min(last), last / 2, last]
+    [0, 1.min(last), 17.min(last), last / 2, last]
 }
 
 /// Runs `script` in Blender on `file` (removed afterwards) with `args`; returns the frame count of
@@ -87,7 +87,8 @@ fn blender(script: &str, file: &Path, args: &[String]) -> (usize, Vec<(usize, St
 /// The largest distance between Blender's joints and `expected` (row-major `frames × joints`), in
 /// skeleton heights `height`, with the number compared.
 fn worst(motion: &Motion, frames: usize, points: &[(usize, String, Vec3)], expected: &[Vec3], height: f32) -> (f32, usize) {
-    assert_eq!(frames, motion.frames(), "Blender's action covers every frame");
+    // Blender gives a one-key action the range of two frames.
+    assert_eq!(frames, motion.frames().max(2), "Blender's action covers every frame");
     let skeleton = &motion.skeleton;
     let mut worst = 0.0f32;
     for (frame, bone, p) in points {
