@@ -117,8 +117,6 @@ fn blender_gltf_error(motion: &Motion) -> (f32, usize, usize) {
     std::fs::write(&file, &bytes).unwrap();
     let list = sample_frames(motion).map(|f| f.to_string()).join(",");
     let (frames, points) = blender(GLTF_SCRIPT, &file, &[list, format!("{}", motion.fps().round())]);
-    // Blender's glTF importer gives a one-key animation (a single pose) a two-frame range.
-    let frames = if motion.frames() == 1 && frames == 2 { 1 } else { frames };
     let height = motion.skeleton.height() * conversion.unit.metres();
     let (error, compared) = worst(motion, frames, &points, &conversion.world_positions(motion), height);
     (error, compared, bytes.len())
