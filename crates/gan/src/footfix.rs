@@ -139,7 +139,7 @@ fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<(V
     out
 }
 
-fn smoothstep(x: f32) -> f32 {
+pub(crate) fn smoothstep(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
     x * x * (3.0 - 2.0 * x)
 }

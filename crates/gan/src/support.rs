@@ -8,6 +8,7 @@
 //! leads and a swing foot passing low does not), and the root's horizontal step is corrected by the weighted mean slip while the lowest
 //! foot is on its floor. In flight no foot is near the floor and nothing changes.
 
+use crate::footfix::smoothstep;
 use glam::Vec3;
 use motif_motion::Motion;
 use motif_motion::contacts::{PLANT_TOLERANCE, legs_of};
@@ -56,11 +57,6 @@ pub fn follow_supporting_feet(motion: &mut Motion, feet: &[usize], floors: &[f32
         }
         motion.translations[t * n] += shift;
     }
-}
-
-fn smoothstep(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
 }
 
 #[cfg(test)]
