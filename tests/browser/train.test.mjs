@@ -35,10 +35,11 @@ for (const webgpu of [true, false]) {
       await screenshot(page, `trained-${name}`);
       // The page's own work per task is what it controls. Wall time also counts waiting for a
       // core: on two cores, SwiftShader's CPU-bound GPU process and the training worker can keep
-      // the main thread off the CPU for tens of ms, so wall time only fails on a real freeze.
+      // the main thread off the CPU for tens of ms (over a second when other builds share the
+      // cores), so wall time only fails on a real freeze: training on the main thread takes seconds.
       assert.ok(r.tasks > 0, 'the trace holds the main thread\'s tasks');
       assert.ok(r.longestCpu < 50, `a main-thread task used ${r.longestCpu} ms of CPU during training`);
-      assert.ok(r.longestWall < 500, `the page froze for ${r.longestWall} ms during training`);
+      assert.ok(r.longestWall < 3000, `the page froze for ${r.longestWall} ms during training`);
       await generate(page, 5);
       const { path, suggested } = await download(page, `result-${name}.bvh`);
       assert.equal(suggested, 'pybvh_bvh_example_mixed_orders-110f-seed5.bvh');

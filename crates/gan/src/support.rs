@@ -15,9 +15,9 @@ use motif_motion::contacts::{PLANT_TOLERANCE, legs_of};
 
 /// How much higher than the lowest foot, in skeleton heights, a foot's weight falls by e.
 const SOFTNESS: f32 = 0.005;
-/// How much faster than the slowest low foot, in skeleton heights per frame, a foot's weight
+/// How much faster than the slowest low foot, in skeleton heights per second, a foot's weight
 /// falls by e: of two feet on the floor, the one standing still bears the weight.
-const SLIP_SOFTNESS: f32 = 0.002;
+const SLIP_SOFTNESS: f32 = 0.06;
 
 /// Moves `motion`'s root so that feet near their `floors` (one per entry of `feet`, on the `up`
 /// axis) stop sliding. Rotations and the root's height are left as they are.
@@ -31,6 +31,7 @@ pub fn follow_supporting_feet(motion: &mut Motion, feet: &[usize], floors: &[f32
         .map(|leg| leg.iter().map(|j| feet.iter().position(|f| f == j).expect("a leg is made of feet")).collect())
         .collect();
     let height = motion.skeleton.height();
+    let slip_softness = SLIP_SOFTNESS * motion.frame_time as f32 * height;
     let positions = motion.world_positions();
     let at = |t: usize, k: usize| positions[t * n + feet[k]];
     let above = |t: usize, k: usize| (at(t, k)[up] - floors[k]) / height;
@@ -49,7 +50,7 @@ pub fn follow_supporting_feet(motion: &mut Motion, feet: &[usize], floors: &[f32
             let least = steps.iter().map(|s| s.length()).fold(f32::INFINITY, f32::min);
             let (mut weight, mut slip) = (0.0f32, Vec3::ZERO);
             for (&(lift, _), &step) in lowest.iter().zip(&steps) {
-                let w = (-(lift - floor) / SOFTNESS - (step.length() - least) / (SLIP_SOFTNESS * height)).exp();
+                let w = (-(lift - floor) / SOFTNESS - (step.length() - least) / slip_softness).exp();
                 weight += w;
                 slip += w * step;
             }
