@@ -6,6 +6,8 @@ mod app;
 #[cfg(not(target_arch = "wasm32"))]
 mod cli;
 #[cfg(any(target_arch = "wasm32", test))]
+mod player;
+#[cfg(any(target_arch = "wasm32", test))]
 mod protocol;
 #[cfg(any(target_arch = "wasm32", test))]
 mod view;

@@ -12,6 +12,7 @@ pub fn upright(up_axis: usize) -> Quat {
 }
 
 /// An orbit camera about `target`, Y up.
+#[derive(Clone, Copy)]
 pub struct Camera {
     pub target: Vec3,
     pub yaw: f32,
@@ -101,6 +102,21 @@ pub fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
     points.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
 }
 
+/// Where the root of each frame of `points` (`per_frame` points a frame, the root first) stands on
+/// the floor: its position with the height dropped.
+pub fn ground_path(points: &[Vec3], per_frame: usize) -> impl Iterator<Item = Vec3> + '_ {
+    points.chunks_exact(per_frame.max(1)).map(|pose| Vec3::new(pose[0].x, 0.0, pose[0].z))
+}
+
+/// The box around every frame of `points` as seen from its root's place on the floor: what a
+/// camera that follows the root must fit (a walk's path left out, its poses all in).
+pub fn bounds_around_root(points: &[Vec3], per_frame: usize) -> (Vec3, Vec3) {
+    let n = per_frame.max(1);
+    let relative =
+        points.chunks_exact(n).zip(ground_path(points, n)).flat_map(|(pose, root)| pose.iter().map(move |p| *p - root));
+    relative.fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(p), hi.max(p)))
+}
+
 /// A viewport (x, y, width, height in pixels, y down) and its camera transform.
 pub struct View {
     pub matrix: Mat4,
@@ -179,6 +195,44 @@ mod tests {
             );
             // `FILL` leaves (1 - FILL) / 2 of each side free; the rest is the box's corners reaching further.
             assert!(margins.iter().all(|&m| m >= (1.0 - FILL as f64) / 2.0 - 1e-3), "{name}: {margins:?}");
+        }
+    }
+
+    /// A camera following the root, framed on the box around it: every frame of the demo clips
+    /// stays inside the viewport, with the root's place on the floor at its centre line.
+    #[test]
+    fn a_followed_clip_stays_inside_its_viewport_with_the_root_centred() {
+        let clips = [
+            ("demo", include_str!("../www/demo.bvh")),
+            ("quadruped", include_str!("../www/quadruped.bvh")),
+            ("hexapod", include_str!("../www/hexapod.bvh")),
+        ];
+        for (name, text) in clips {
+            let motion = Motion::from_bvh(&motif_bvh::read(text).unwrap());
+            let (parents, points) = figure(&motion);
+            let n = parents.len();
+            let (lo, hi) = bounds_around_root(&points, n);
+            let (whole_lo, whole_hi) = bounds(&points);
+            let (w, h) = (900.0, 560.0);
+            let mut camera = Camera { target: Vec3::ZERO, yaw: 0.0, pitch: 0.0, distance: 1.0 };
+            camera.frame(lo, hi, (w / h) as f32);
+            let (mut margin, mut off_centre) = (f64::MAX, 0f64);
+            for (pose, root) in points.chunks_exact(n).zip(ground_path(&points, n)) {
+                let followed = Camera { target: camera.target + root, ..camera };
+                let view = View { matrix: followed.matrix((w / h) as f32), x0: 0.0, y0: 0.0, w, h };
+                for p in pose {
+                    let (x, y) = view.project(*p).expect("in front of the camera");
+                    margin = margin.min(x.min(w - x) / w).min(y.min(h - y) / h);
+                }
+                let (x, _) = view.project(root + Vec3::new(0.0, camera.target.y, 0.0)).unwrap();
+                off_centre = off_centre.max((x - w / 2.0).abs() / w);
+            }
+            let travel = (whole_hi - whole_lo).length() / (hi - lo).length();
+            eprintln!(
+                "{name}: followed, smallest margin {margin:.3}, root at most {off_centre:.3} of the width off centre; whole box / followed box {travel:.2}"
+            );
+            assert!(margin >= (1.0 - FILL as f64) / 2.0 - 1e-3, "{name}: margin {margin}");
+            assert!(off_centre < 0.2, "{name}: the root strays {off_centre} of the width from the centre");
         }
     }
 

@@ -1,5 +1,6 @@
 //! The loaded clip: where it came from, the parsed file, and its summary.
 
+use crate::player::Selection;
 use motif_bvh::{self as bvh, Bvh};
 use motif_motion::{Motion, contacts};
 
@@ -117,6 +118,28 @@ impl Clip {
         let performance_frames = motion.performance_frames();
         let feet = contacts::find_feet_in(&motion);
         Ok(Clip { source, motion, performance_frames, found_feet: feet.clone(), feet, bvh, text })
+    }
+
+    /// The clip cut to the frames of `selection`, the file's values as they are; contact joints
+    /// chosen by hand stay chosen.
+    pub fn trimmed(&self, selection: Selection) -> Result<Clip, String> {
+        let n = self.bvh.channels_per_frame;
+        let frames = self.bvh.frames();
+        if selection.frames() == 0 || selection.end > frames {
+            return Err(format!("cannot trim to {}: the clip has {frames} frames", selection.describe()));
+        }
+        let bvh = Bvh {
+            joints: self.bvh.joints.clone(),
+            frame_time: self.bvh.frame_time,
+            channels_per_frame: n,
+            values: self.bvh.values[selection.start * n..selection.end * n].to_vec(),
+            warnings: Vec::new(),
+        };
+        let mut clip = Clip::parse(self.source.clone(), bvh::write(&bvh))?;
+        if self.feet != self.found_feet {
+            clip.feet = self.feet.clone();
+        }
+        Ok(clip)
     }
 
     pub fn toggle_foot(&mut self, joint: usize) {

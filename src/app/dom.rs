@@ -103,6 +103,16 @@ pub fn query_param(name: &str) -> Option<String> {
     web_sys::UrlSearchParams::new_with_str(&search).ok()?.get(name)
 }
 
+/// Sets one CSS property of `element` through the CSSOM, which the page's CSP allows (a `style`
+/// attribute it blocks).
+pub fn set_style(element: &JsValue, property: &str, value: &str) {
+    let style = js_sys::Reflect::get(element, &"style".into()).unwrap_or(JsValue::UNDEFINED);
+    let set = js_sys::Reflect::get(&style, &"setProperty".into()).ok().and_then(|f| f.dyn_into::<js_sys::Function>().ok());
+    if let Some(set) = set {
+        let _ = set.call2(&style, &property.into(), &value.into());
+    }
+}
+
 /// Whether the system asks for a dark colour scheme.
 pub fn prefers_dark() -> bool {
     window().match_media("(prefers-color-scheme: dark)").ok().flatten().is_some_and(|query| query.matches())

@@ -14,6 +14,7 @@ mod engine;
 mod length;
 mod panels;
 mod plot;
+mod selection;
 mod share;
 mod stage;
 mod train;
@@ -48,6 +49,7 @@ pub enum Msg {
     OpenDemo(Demo),
     Key(KeyboardEvent),
     Player(stage::Action),
+    Selection(selection::Edit),
     /// A click on this joint of the original: it becomes a contact joint, or stops being one.
     ToggleFoot(usize),
     /// Back to the contact joints found from the motion.
@@ -85,6 +87,8 @@ struct Model {
     bytes: Vec<u8>,
     /// The request that made it in the engine now; none while it is being given back.
     id: Option<Id>,
+    /// The contact joints it was trained on (those sent with Train, or its file's).
+    feet: Vec<usize>,
 }
 
 /// A generated clip and how it was made (for the file name and the share link).
@@ -129,6 +133,14 @@ pub struct App {
     compare: Option<compare::Outcome>,
     /// A share link being reproduced: train and generate once the clip and device are ready.
     pending: Option<share::Link>,
+    /// Frames of the original selected on the timeline: the loop range, what a trim keeps.
+    pub selection: Option<crate::player::Selection>,
+    /// Where a drag on the timeline started.
+    selecting: Option<usize>,
+    /// The whole clip, while the loaded one is trimmed from it.
+    untrimmed: Option<selection::Untrimmed>,
+    /// The contact joints sent with the training under way.
+    training_feet: Vec<usize>,
     /// Keeps the page-wide keyboard listener alive.
     _keys: wasm_bindgen::closure::Closure<dyn FnMut(KeyboardEvent)>,
 }
@@ -167,6 +179,10 @@ impl Component for App {
             format: motif_export::Format::Bvh,
             compare: None,
             pending: None,
+            selection: None,
+            selecting: None,
+            untrimmed: None,
+            training_feet: Vec::new(),
             _keys: keys,
         };
         app.start_engine(ctx);
@@ -223,6 +239,7 @@ impl Component for App {
                         self.error = None;
                         self.reset_results();
                         self.show(true);
+                        self.forget_selection();
                         self.resume_link();
                     }
                     // The previous clip stays loaded.
@@ -247,6 +264,7 @@ impl Component for App {
                     action.apply(&mut viewer.borrow_mut());
                 }
             }
+            Msg::Selection(edit) => return self.edit_selection(edit),
             Msg::ToggleFoot(joint) => {
                 let Some(clip) = &mut self.clip else { return false };
                 clip.toggle_foot(joint);
@@ -343,6 +361,7 @@ impl Component for App {
                 <main>
                     <div class="stage">
                         { stage::canvas(self, ctx) }
+                        { selection::timeline(self, ctx) }
                         { stage::transport(self, ctx) }
                     </div>
                     <aside>
@@ -448,16 +467,15 @@ impl App {
                 }
             }
             Reply::Trained { levels, note, bytes } => {
-                self.model = Some(Model { bytes, id: Some(id) });
+                self.model = Some(Model { bytes, id: Some(id), feet: std::mem::take(&mut self.training_feet) });
                 self.trained(levels, note);
             }
             Reply::Loaded { levels, feet } => match self.offered.take() {
                 Some((name, bytes)) => {
-                    if let Some(clip) = &mut self.clip {
-                        clip.feet = feet.map(|names| clip.joints_named(&names)).unwrap_or_else(|| clip.found_feet.clone());
-                    }
+                    let Some(clip) = &mut self.clip else { return };
+                    clip.feet = feet.map(|names| clip.joints_named(&names)).unwrap_or_else(|| clip.found_feet.clone());
+                    self.model = Some(Model { bytes, id: Some(id), feet: clip.feet.clone() });
                     self.show(false);
-                    self.model = Some(Model { bytes, id: Some(id) });
                     self.trained(levels, format!("loaded from {name}"));
                 }
                 // The kept model, back in a restarted engine.
@@ -592,6 +610,7 @@ impl App {
             return;
         }
         let request = Request::Train { bvh: clip.text.clone(), preset: self.preset.clone(), feet: clip.chosen_feet() };
+        self.training_feet = clip.feet.clone();
         self.send(Job::Model, request);
         self.forget_generation();
         self.model = None;
@@ -635,9 +654,10 @@ impl App {
         Some(format!("{}-{}f-seed{}.{}", clip.source.stem(), result.motion.frames(), result.seed, self.format.name()))
     }
 
-    /// The link that reproduces the current result, when the clip came from a link itself.
+    /// The link that reproduces the current result, when the clip came from a link itself (and
+    /// is not trimmed: a link names a whole clip).
     fn share(&self) -> Option<share::Link> {
-        let clip = self.clip.as_ref()?;
+        let clip = self.clip.as_ref().filter(|_| self.untrimmed.is_none())?;
         let result = self.result.as_ref()?;
         Some(share::Link {
             clip: Some(clip.source.share_value()?),
@@ -668,17 +688,17 @@ impl App {
         if typing || event.ctrl_key() || event.meta_key() || event.alt_key() {
             return false;
         }
-        let msg = match event.key().as_str() {
-            " " => Msg::Player(stage::Action::TogglePlay),
-            "ArrowLeft" => Msg::Player(stage::Action::Step(-1)),
-            "ArrowRight" => Msg::Player(stage::Action::Step(1)),
-            "f" => Msg::Player(stage::Action::Reframe),
-            "o" => Msg::Player(stage::Action::ToggleLayout),
-            "g" => Msg::Generate,
-            "n" => Msg::NewVariation,
-            "d" => Msg::Download,
-            "c" => Msg::Compare,
-            _ => return false,
+        let key = event.key();
+        let player = stage::Action::for_key(&key).map(Msg::Player);
+        let msg = match player.or_else(|| selection::Edit::for_key(&key).map(Msg::Selection)) {
+            Some(msg) => msg,
+            None => match key.as_str() {
+                "g" => Msg::Generate,
+                "n" => Msg::NewVariation,
+                "d" => Msg::Download,
+                "c" => Msg::Compare,
+                _ => return false,
+            },
         };
         event.prevent_default();
         ctx.link().send_message(msg);

@@ -3,7 +3,7 @@
 
 use super::clip::plural;
 use super::length;
-use super::{App, Msg, Training, engine};
+use super::{App, Msg, Training, engine, selection, stage};
 use motif_gan::Preset;
 use motif_motion::contacts;
 use motif_motion::length::{Length, MAX_RATIO, MIN_RATIO, Unit, duration};
@@ -27,8 +27,9 @@ pub fn clip(app: &App, ctx: &Context<App>) -> Html {
     let feet = if names.is_empty() { "none".to_string() } else { format!("{} ({legs} leg{})", names.join(", "), plural(legs)) };
     let chosen = clip.feet != clip.found_feet;
     html! {
-        <section id="clip" aria-label="Clip summary">
+        <section id="clip" aria-label="Clip summary" data-frames={clip.motion.frames().to_string()}>
             <h2>{"Clip"}</h2>
+            { selection::trimmed_note(app) }
             <dl class="summary">
                 { for clip.summary().into_iter().map(|(label, value)| html! { <><dt>{label}</dt><dd>{value}</dd></> }) }
                 <dt>{"feet"}</dt><dd id="feet" data-count={clip.feet.len().to_string()}>{feet}</dd>
@@ -149,6 +150,7 @@ fn training(app: &App) -> Html {
         Training::Trained { levels, note } => html! {
             <div id="train-state" data-state="trained">
                 <p class="ok">{format!("{note}: {levels} levels.")}</p>
+                { stale_model(app) }
                 { plot }
             </div>
         },
@@ -171,7 +173,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
     let onformat = link.batch_callback(|e: Event| {
         motif_export::Format::parse(&e.target_unchecked_into::<web_sys::HtmlSelectElement>().value()).map(Msg::Format)
     });
-    let share_disabled = app.clip.as_ref().is_none_or(|c| c.source.share_value().is_none()) || app.result.is_none();
+    let share_disabled = app.share().is_none();
     html! {
         <section id="result-panel" aria-label="Result">
             <h2>{"Result"}</h2>
@@ -204,7 +206,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
                 </select>
                 <button id="save-model" onclick={link.callback(|_| Msg::SaveModel)}>{"Save model"}</button>
                 <button id="share" onclick={link.callback(|_| Msg::Share)} disabled={share_disabled}
-                    title={if share_disabled { "Share links need the demo or a ?clip= URL: a dropped file stays on this computer" } else { "A link that reproduces this result" }}>
+                    title={if share_disabled { "Share links need the demo or a ?clip= URL, untrimmed: a dropped file stays on this computer" } else { "A link that reproduces this result" }}>
                     {"Share link"}
                 </button>
             </div>
@@ -212,6 +214,23 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
                 <input type="text" id="share-link" readonly={true} value={url.clone()} aria-label="Share link"/>
             }
         </section>
+    }
+}
+
+/// Says so when the contact joints marked now are not those the model was trained on (or loaded
+/// with): its results stand on the old ones until Train runs again.
+fn stale_model(app: &App) -> Html {
+    let (Some(model), Some(clip)) = (&app.model, &app.clip) else { return html! {} };
+    if model.feet == clip.feet {
+        return html! {};
+    }
+    let joints = &clip.motion.skeleton.joints;
+    let names: Vec<&str> = model.feet.iter().map(|&j| joints[j].name.as_str()).collect();
+    let names = if names.is_empty() { "none".to_string() } else { names.join(", ") };
+    html! {
+        <p class="warn" id="stale-model" role="status">
+            { format!("The model stands on other feet ({names}) than those marked now: Train again to use the marked ones.") }
+        </p>
     }
 }
 
@@ -248,11 +267,7 @@ pub fn how_it_works() -> Html {
 }
 
 pub fn shortcuts() -> Html {
-    let keys = [
-        ("Space", "play / pause"),
-        ("← →", "previous / next frame"),
-        ("o", "overlay / side by side"),
-        ("f, double-click", "frame the skeleton"),
+    let app_keys = [
         ("g", "generate"),
         ("n", "new variation"),
         ("d", "download (BVH, glTF or CSV)"),
@@ -261,12 +276,13 @@ pub fn shortcuts() -> Html {
         ("right-drag, shift-drag", "pan"),
         ("wheel", "zoom"),
     ];
+    let keys = stage::KEYS.iter().chain(&selection::KEYS).chain(&app_keys);
     html! {
         <section id="shortcuts">
             <details>
                 <summary>{"Keyboard shortcuts"}</summary>
                 <dl class="summary">
-                    { for keys.iter().map(|(k, what)| html! { <><dt><kbd>{*k}</kbd></dt><dd>{*what}</dd></> }) }
+                    { for keys.map(|(k, what)| html! { <><dt><kbd>{*k}</kbd></dt><dd>{*what}</dd></> }) }
                 </dl>
             </details>
         </section>

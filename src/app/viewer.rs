@@ -4,6 +4,7 @@
 //! Every track is sampled at the same time in seconds, so clips of different rates stay in sync.
 
 use super::dom;
+use crate::player::{Player, Selection};
 use crate::view::{self, Camera, View, Viewport};
 use glam::Vec3;
 use motif_motion::Motion;
@@ -21,6 +22,8 @@ pub struct Track {
     pub parents: Vec<Option<usize>>,
     /// Skeleton joints: the points past them are end sites.
     pub joints: usize,
+    /// The skeleton joints' names, for the hover label.
+    pub names: Vec<String>,
     /// Row-major `frames × joints`.
     pub positions: Vec<Vec3>,
     pub frame_time: f64,
@@ -40,6 +43,7 @@ impl Track {
             label: label.to_string(),
             parents,
             joints,
+            names: motion.skeleton.joints.iter().map(|j| j.name.clone()).collect(),
             positions: points,
             frame_time: motion.frame_time,
             feet: feet.to_vec(),
@@ -68,9 +72,16 @@ impl Track {
         &self.positions[frame * n..(frame + 1) * n]
     }
 
-    /// The whole clip's extent: every frame, every point.
-    fn bounds(&self) -> (Vec3, Vec3) {
-        view::bounds(&self.positions)
+    /// The whole clip's extent: every frame, every point; or, for a camera that follows the root,
+    /// every pose's extent about the root.
+    fn bounds(&self, around_root: bool) -> (Vec3, Vec3) {
+        if around_root { view::bounds_around_root(&self.positions, self.parents.len()) } else { view::bounds(&self.positions) }
+    }
+
+    /// The root's place on the floor at `frame`.
+    fn root_on_floor(&self, frame: usize) -> Vec3 {
+        let root = self.pose(frame)[0];
+        Vec3::new(root.x, 0.0, root.z)
     }
 }
 
@@ -83,14 +94,6 @@ pub enum Layout {
     Overlay,
 }
 
-/// Playback clock shared by all tracks.
-pub struct Player {
-    pub time: f64,
-    pub playing: bool,
-    pub speed: f64,
-    pub looping: bool,
-}
-
 /// Everything a drawn frame depends on besides the tracks (a new set of tracks always redraws).
 #[derive(Clone, Copy, PartialEq)]
 struct Signature {
@@ -98,6 +101,8 @@ struct Signature {
     camera: [f32; 6],
     size: (i32, i32, f64),
     overlay: bool,
+    follow_root: bool,
+    trail: bool,
     dark: bool,
 }
 
@@ -118,6 +123,7 @@ struct Theme {
     grid: &'static str,
     shadow: &'static str,
     planted: &'static str,
+    trail: &'static str,
     tracks: [&'static str; 6],
 }
 
@@ -126,6 +132,7 @@ const LIGHT: Theme = Theme {
     grid: "rgba(60,70,90,0.22)",
     shadow: "rgba(0,0,0,0.18)",
     planted: "#e0561b",
+    trail: "#c9a227",
     tracks: ["#2f6fde", "#8e3bd1", "#1e8a4c", "#c2410c", "#0e7490", "#a21caf"],
 };
 
@@ -134,6 +141,7 @@ const DARK: Theme = Theme {
     grid: "rgba(190,200,220,0.18)",
     shadow: "rgba(0,0,0,0.45)",
     planted: "#ff9a4d",
+    trail: "#d9b84a",
     tracks: ["#6b9cff", "#c084fc", "#5fd38d", "#fb923c", "#38bdf8", "#f472b6"],
 };
 
@@ -147,9 +155,14 @@ pub struct Viewer {
     tracks: Vec<Track>,
     pub layout: Layout,
     pub player: Player,
+    /// While following the root, `camera.target` is relative to the followed root on the floor.
     camera: Camera,
     /// The camera frames the clips again when they or the viewports change, until the user moves it.
-    follow: bool,
+    auto_frame: bool,
+    /// The camera travels with the root of each viewport's first track (walks leave no frame).
+    pub follow_root: bool,
+    /// Each track's root path drawn on the floor.
+    pub trail: bool,
     /// The viewport aspect the camera was last framed for.
     framed_aspect: f32,
     /// Ground height and grid cell, from the first track.
@@ -182,9 +195,11 @@ impl Viewer {
             context,
             tracks: Vec::new(),
             layout: Layout::SideBySide,
-            player: Player { time: 0.0, playing: true, speed: 1.0, looping: true },
+            player: Player::default(),
             camera: Camera { target: Vec3::ZERO, yaw: 0.5, pitch: 0.25, distance: 5.0 },
-            follow: true,
+            auto_frame: true,
+            follow_root: false,
+            trail: true,
             framed_aspect: 0.0,
             ground: 0.0,
             cell: 1.0,
@@ -203,14 +218,14 @@ impl Viewer {
         self.shown = None;
         self.drawn = None;
         if let Some(first) = self.tracks.first() {
-            let (lo, hi) = first.bounds();
+            let (lo, hi) = first.bounds(false);
             self.ground = lo.y;
             self.cell = nice_cell((hi.y - lo.y).max(1e-3));
             if reframe {
                 self.player.time = 0.0;
-                self.follow = true;
+                self.auto_frame = true;
             }
-            if self.follow {
+            if self.auto_frame {
                 self.fit();
             }
         }
@@ -219,12 +234,31 @@ impl Viewer {
 
     /// Frames every track's whole clip, and follows them again.
     pub fn reframe(&mut self) {
-        self.follow = true;
+        self.auto_frame = true;
         self.fit();
     }
 
+    /// Camera follow on or off; the camera is framed again for the new way of looking.
+    pub fn toggle_follow_root(&mut self) {
+        self.follow_root = !self.follow_root;
+        self.reframe();
+    }
+
+    /// Playback loops inside `selection` (frames of the first track, the original), or the whole clip.
+    pub fn set_loop_range(&mut self, selection: Option<Selection>) {
+        let frame_time = self.tracks.first().map(|t| t.frame_time);
+        self.player.range = selection.zip(frame_time).map(|(s, frame_time)| s.seconds(frame_time));
+    }
+
+    /// The name of a skeleton joint of the first track.
+    pub fn joint_name(&self, joint: usize) -> Option<&str> {
+        self.tracks.first()?.names.get(joint).map(String::as_str)
+    }
+
     fn fit(&mut self) {
-        let Some((lo, hi)) = self.tracks.iter().map(Track::bounds).reduce(|(a, b), (c, d)| (a.min(c), b.max(d))) else {
+        let around_root = self.follow_root;
+        let bounds = self.tracks.iter().map(|t| t.bounds(around_root));
+        let Some((lo, hi)) = bounds.reduce(|(a, b), (c, d)| (a.min(c), b.max(d))) else {
             return;
         };
         self.framed_aspect = self.viewport_aspect();
@@ -237,10 +271,8 @@ impl Viewer {
     }
 
     pub fn toggle_play(&mut self) {
-        if !self.player.playing && self.player.time >= self.play_time() - 1e-9 {
-            self.player.time = 0.0;
-        }
-        self.player.playing = !self.player.playing;
+        let play_time = self.play_time();
+        self.player.toggle(play_time);
     }
 
     /// Moves by whole frames of the first track and pauses.
@@ -249,7 +281,14 @@ impl Viewer {
         let current = first.frame_at(self.player.time + 1e-9) as i64;
         let target = (current + frames).clamp(0, first.frames() as i64 - 1);
         self.player.playing = false;
-        self.player.time = (target as f64 + 0.5) * first.frame_time;
+        self.show_frame(target as usize);
+    }
+
+    /// Shows `frame` of the first track (mid-frame, so rounding cannot show its neighbour).
+    pub fn show_frame(&mut self, frame: usize) {
+        if let Some(first) = self.tracks.first() {
+            self.player.time = (frame.min(first.frames().saturating_sub(1)) as f64 + 0.5) * first.frame_time;
+        }
     }
 
     pub fn seek(&mut self, time: f64) {
@@ -267,7 +306,7 @@ impl Viewer {
         if dx == 0.0 && dy == 0.0 {
             return;
         }
-        self.follow = false;
+        self.auto_frame = false;
         let camera = &mut self.camera;
         if drag.pan {
             let forward = (camera.target - camera.eye()).normalize();
@@ -279,6 +318,16 @@ impl Viewer {
             camera.yaw -= (dx * 0.008) as f32;
             camera.pitch = (camera.pitch + (dy * 0.008) as f32).clamp(-1.45, 1.45);
         }
+    }
+
+    /// Whether a mouse button is held on the canvas.
+    pub fn dragging(&self) -> bool {
+        self.drag.is_some()
+    }
+
+    /// The frame of the first track (the original) shown now.
+    pub fn current_frame(&self) -> Option<usize> {
+        self.tracks.first().map(|t| t.frame_at(self.player.time))
     }
 
     /// Ends a drag; a left press released where it went down was a click, and gives where it was.
@@ -295,8 +344,8 @@ impl Viewer {
         let ratio = dom::window().device_pixel_ratio();
         let (width, height) =
             (self.canvas.client_width().max(1) as f64 * ratio, self.canvas.client_height().max(1) as f64 * ratio);
-        let ((x0, y0, w, h), _) = self.viewports(width, height).into_iter().find(|(_, shown)| shown.contains(&0))?;
-        let view = View { matrix: self.camera.matrix((w / h) as f32), x0, y0, w, h };
+        let (rect, shown) = self.viewports(width, height).into_iter().find(|(_, shown)| shown.contains(&0))?;
+        let view = self.view(rect, &self.camera_for(&shown));
         let (x, y) = (x * ratio, y * ratio);
         let pose = &track.pose(track.frame_at(self.player.time))[..track.joints];
         let distance = |p: &Vec3| view.project(*p).map(|(px, py)| (px - x).hypot(py - y)).unwrap_or(f64::MAX);
@@ -305,7 +354,7 @@ impl Viewer {
     }
 
     pub fn zoom(&mut self, delta: f64) {
-        self.follow = false;
+        self.auto_frame = false;
         self.camera.distance *= (delta * 0.0012).exp() as f32;
     }
 
@@ -314,19 +363,9 @@ impl Viewer {
         let elapsed = self.last_tick.map(|t| (timestamp - t) / 1000.0).unwrap_or(0.0).min(0.25);
         self.last_tick = Some(timestamp);
         let play_time = self.play_time();
-        if self.player.playing && play_time > 0.0 {
-            self.player.time += elapsed * self.player.speed;
-            if self.player.time >= play_time {
-                if self.player.looping {
-                    self.player.time %= play_time;
-                } else {
-                    self.player.time = play_time;
-                    self.player.playing = false;
-                }
-            }
-        }
+        self.player.advance(elapsed, play_time);
         // A result or a comparison joined, or the page was resized: the viewports changed shape.
-        if self.follow && (self.viewport_aspect() - self.framed_aspect).abs() > 1e-3 * self.framed_aspect {
+        if self.auto_frame && (self.viewport_aspect() - self.framed_aspect).abs() > 1e-3 * self.framed_aspect {
             self.fit();
         }
         let signature = self.signature();
@@ -350,6 +389,8 @@ impl Viewer {
             camera: [c.target.x, c.target.y, c.target.z, c.yaw, c.pitch, c.distance],
             size: (self.canvas.client_width(), self.canvas.client_height(), dom::window().device_pixel_ratio()),
             overlay: self.layout == Layout::Overlay,
+            follow_root: self.follow_root,
+            trail: self.trail,
             dark: dom::prefers_dark(),
         }
     }
@@ -357,6 +398,20 @@ impl Viewer {
     /// Viewport rectangles in canvas pixels, and the tracks each one shows.
     fn viewports(&self, width: f64, height: f64) -> Vec<Viewport> {
         view::viewports(self.tracks.len(), self.layout == Layout::Overlay, width, height)
+    }
+
+    /// The camera of a viewport showing `shown`: while following, it stands by the root of the
+    /// first of them.
+    fn camera_for(&self, shown: &[usize]) -> Camera {
+        let mut camera = self.camera;
+        if let Some(track) = shown.first().and_then(|&i| self.tracks.get(i)).filter(|_| self.follow_root) {
+            camera.target += track.root_on_floor(track.frame_at(self.player.time));
+        }
+        camera
+    }
+
+    fn view(&self, (x0, y0, w, h): (f64, f64, f64, f64), camera: &Camera) -> View {
+        View { matrix: camera.matrix((w / h) as f32), x0, y0, w, h }
     }
 
     fn viewport_aspect(&self) -> f32 {
@@ -387,8 +442,14 @@ impl Viewer {
             c.begin_path();
             c.rect(x0, y0, w, h);
             c.clip();
-            let view = View { matrix: self.camera.matrix((w / h) as f32), x0, y0, w, h };
-            self.draw_grid(&view, theme, ratio);
+            let camera = self.camera_for(&shown);
+            let view = self.view(rect, &camera);
+            self.draw_grid(&view, camera.target, theme, ratio);
+            if self.trail {
+                for &index in &shown {
+                    self.draw_trail(&self.tracks[index], &view, theme, ratio);
+                }
+            }
             for &index in &shown {
                 self.draw_track(index, &view, theme, ratio);
             }
@@ -409,10 +470,11 @@ impl Viewer {
         }
     }
 
-    fn draw_grid(&self, view: &View, theme: &Theme, ratio: f64) {
+    /// The floor's grid about `target`.
+    fn draw_grid(&self, view: &View, target: Vec3, theme: &Theme, ratio: f64) {
         let c = &self.context;
         let cells = 8;
-        let (cx, cz) = ((self.camera.target.x / self.cell).round(), (self.camera.target.z / self.cell).round());
+        let (cx, cz) = ((target.x / self.cell).round(), (target.z / self.cell).round());
         let half = cells as f32 * self.cell;
         c.set_stroke_style_str(theme.grid);
         c.set_line_width(ratio);
@@ -422,6 +484,26 @@ impl Viewer {
             let (x, z) = (cx * self.cell + offset, cz * self.cell + offset);
             segment(view, c, Vec3::new(x, self.ground, cz * self.cell - half), Vec3::new(x, self.ground, cz * self.cell + half));
             segment(view, c, Vec3::new(cx * self.cell - half, self.ground, z), Vec3::new(cx * self.cell + half, self.ground, z));
+        }
+        c.stroke();
+    }
+
+    /// The root's path over the whole clip, on the floor.
+    fn draw_trail(&self, track: &Track, view: &View, theme: &Theme, ratio: f64) {
+        let c = &self.context;
+        c.set_stroke_style_str(theme.trail);
+        c.set_line_width(2.0 * ratio);
+        c.begin_path();
+        let mut drawing = false;
+        for p in view::ground_path(&track.positions, track.parents.len()) {
+            match view.project(p + Vec3::Y * self.ground) {
+                Some((x, y)) if drawing => c.line_to(x, y),
+                Some((x, y)) => {
+                    c.move_to(x, y);
+                    drawing = true;
+                }
+                None => drawing = false,
+            }
         }
         c.stroke();
     }

@@ -39,8 +39,9 @@ export async function launch({ webgpu }) {
   return chromium.launch({ executablePath: '/usr/bin/chromium', args, headless: true });
 }
 
-/** A page that records long tasks and console errors from the very start. */
-export async function openPage(browser, url) {
+/** A page that records long tasks and console errors from the very start (and runs `init`, a
+ * function, in it before the app starts). */
+export async function openPage(browser, url, { init } = {}) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
   const page = await context.newPage();
   page.errors = [];
@@ -52,6 +53,7 @@ export async function openPage(browser, url) {
       for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
     }).observe({ type: 'longtask', buffered: true });
   });
+  if (init) await page.addInitScript(init);
   await page.goto(url);
   await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
   return page;
@@ -153,6 +155,10 @@ export async function generate(page, seed) {
   await page.click('#generate');
   await page.waitForFunction((s) => document.querySelector('#result-info')?.textContent.includes(`seed ${s},`), seed);
 }
+
+/** The light theme's first-track and planted-foot colours (src/app/viewer.rs), for `colourPixels`. */
+export const TRACK = [[0x2f, 0x6f, 0xde]];
+export const PLANTED = [[0xe0, 0x56, 0x1b]];
 
 /** Where a canvas screenshot (PNG, base64) has pixels of any of `colours` ([r, g, b] each): how many,
  * their bounding box [x0, y0, x1, y1], and the centre of those near the first found. */

@@ -2,15 +2,11 @@
 // canvas at first view, and a click on a joint adds or removes a contact joint.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { colourPixels, launch, openPage, screenshot, servers } from './common.mjs';
+import { PLANTED, TRACK, colourPixels, launch, openPage, screenshot, servers } from './common.mjs';
 
 let srv, browser;
 before(async () => { srv = await servers(); browser = await launch({ webgpu: false }); });
 after(async () => { await browser?.close(); await srv?.close(); });
-
-// The light theme's first-track and planted-foot colours (src/app/viewer.rs).
-const TRACK = [[0x2f, 0x6f, 0xde]];
-const PLANTED = [[0xe0, 0x56, 0x1b]];
 
 async function seek(page, time) {
   await page.$eval('#scrub', (el, t) => { el.value = String(t); el.dispatchEvent(new Event('input', { bubbles: true })); }, time);
