@@ -7,6 +7,7 @@ mod app;
 mod cli;
 #[cfg(any(target_arch = "wasm32", test))]
 mod protocol;
+mod variations;
 #[cfg(any(target_arch = "wasm32", test))]
 mod view;
 

@@ -419,3 +419,65 @@ fn export_names_the_file_it_cannot_read_or_write() {
     assert!(String::from_utf8(missing.stderr).unwrap().starts_with("/nonexistent/clip.bvh: "));
     assert!(refusal(&["export", "{}", "-o", "/nonexistent/dir/clip.glb"]).starts_with("/nonexistent/dir/clip.glb: "));
 }
+
+#[test]
+fn resize_refuses_a_variation_count_out_of_bounds() {
+    let out = scratch("crowd.bvh");
+    for count in ["0", "33"] {
+        let line = refusal(&["resize", "{}", "--ratio", "2", "--variations", count, "-o", out.to_str().unwrap()]);
+        assert_eq!(line, format!("motif: --variations: {count} variations: from 1 to 32 at once"));
+    }
+}
+
+/// Rows of the `--variations` table: file, seed and the metric cells, as printed.
+fn variation_rows(stdout: &str) -> Vec<Vec<String>> {
+    let rows = stdout.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| file"));
+    rows.map(|l| l.trim_matches('|').split(" | ").map(|c| c.trim().to_string()).collect()).collect()
+}
+
+#[test]
+fn resize_writes_numbered_variations_from_one_model_with_their_metrics() {
+    let Some(input) = motif_testdata::path("pybvh_bvh_example_mixed_orders.bvh") else {
+        return motif_testdata::absent("pybvh_bvh_example_mixed_orders.bvh");
+    };
+    let output = scratch("crowd-gan.bvh");
+    let out = motif(&[
+        "resize",
+        input.to_str().unwrap(),
+        "--frames",
+        "100",
+        "--preset",
+        "tiny",
+        "--seed",
+        "41",
+        "--variations",
+        "3",
+        "-o",
+        output.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let rows = variation_rows(&stdout);
+    assert_eq!(rows.len(), 3, "{stdout}");
+    let mut texts = Vec::new();
+    for (k, row) in (1..).zip(&rows) {
+        let path = scratch(&format!("crowd-gan-{k}.bvh"));
+        assert_eq!(row[0], path.display().to_string());
+        assert_eq!(row[1], (40 + k).to_string(), "consecutive seeds from --seed");
+        assert_eq!(row.len(), 4 + motif_metrics::COLUMN_COUNT, "{row:?}");
+        assert!(row[4].ends_with('%'), "coverage first: {row:?}");
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(motif_bvh::read(&text).unwrap().frames(), 100);
+        texts.push(text);
+    }
+    assert!(!output.exists(), "only the numbered files are written");
+    assert!(texts[0] != texts[1] && texts[1] != texts[2], "each seed makes another result");
+    assert!(stdout.contains("\ninter-sample diversity "), "{stdout}");
+
+    // --seed also seeds the training: alone, it makes the first variation's file.
+    let single = scratch("crowd-single.bvh");
+    let args = ["resize", input.to_str().unwrap(), "--frames", "100", "--preset", "tiny", "--seed", "41", "-o"];
+    let out = motif(&[&args[..], &[single.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read_to_string(&single).unwrap(), texts[0]);
+}

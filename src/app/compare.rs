@@ -96,7 +96,8 @@ pub fn panel(app: &App, ctx: &Context<App>) -> Html {
             <section id="compare-panel" aria-label="Compare methods">
                 <h2>{"Compare methods"}</h2>
                 <p class="muted">{"Every method at the target length, side by side, with quality metrics. \
-                    The GAN joins once it is trained and has generated that length."}</p>
+                    The GAN joins once a model is trained or loaded: \
+                    the engine generates its row at the same length, with the seed and structure of the Result panel."}</p>
                 <button id="compare" onclick={link.callback(|_| Msg::Compare)} disabled={comparing}>
                     { if comparing { "Running the methods …" } else { "Compare" } }
                 </button>

@@ -9,6 +9,7 @@ mod client;
 mod clip;
 mod compare;
 mod compute;
+mod crowd;
 mod dom;
 mod engine;
 mod length;
@@ -21,7 +22,7 @@ mod viewer;
 mod worker;
 
 use crate::protocol::waiting::{Incoming, Job, Waiting};
-use crate::protocol::{FromWorker, Id, Reply, Request};
+use crate::protocol::{FromWorker, GanRow, Id, Reply, Request};
 use clip::{Clip, Demo, Source};
 use motif_motion::length::{Length, Unit};
 use std::cell::RefCell;
@@ -70,6 +71,12 @@ pub enum Msg {
     Share,
     Compare,
     CloseCompare,
+    /// A click on the figure of this track in the viewer.
+    ClickTrack(usize),
+    Variations,
+    VariationCount(usize),
+    PickVariation(usize),
+    CloseVariations,
 }
 
 /// The training panel's state (the model runs in the worker; the page keeps its file).
@@ -127,6 +134,9 @@ pub struct App {
     generate_again: bool,
     share_link: Option<String>,
     compare: Option<compare::Outcome>,
+    /// The variations shown as a crowd, and how many the next request asks for.
+    crowd: Option<crowd::Crowd>,
+    variation_count: usize,
     /// A share link being reproduced: train and generate once the clip and device are ready.
     pending: Option<share::Link>,
     /// Keeps the page-wide keyboard listener alive.
@@ -166,6 +176,8 @@ impl Component for App {
             share_link: None,
             format: motif_export::Format::Bvh,
             compare: None,
+            crowd: None,
+            variation_count: crate::variations::DEFAULT_COUNT,
             pending: None,
             _keys: keys,
         };
@@ -313,6 +325,18 @@ impl Component for App {
                 self.compare = None;
                 self.show(false);
             }
+            // The first track is the original; the crowd's members follow it.
+            Msg::ClickTrack(track) => match (self.compare.is_none(), track.checked_sub(1)) {
+                (true, Some(member)) => self.pick_variation(member),
+                _ => return false,
+            },
+            Msg::Variations => self.start_variations(),
+            Msg::VariationCount(count) => self.variation_count = count.min(crate::variations::MAX_COUNT),
+            Msg::PickVariation(member) => self.pick_variation(member),
+            Msg::CloseVariations => {
+                self.forget_variations();
+                self.show(false);
+            }
         }
         true
     }
@@ -350,6 +374,7 @@ impl Component for App {
                         { panels::clip(self, ctx) }
                         { panels::resize(self, ctx) }
                         { panels::result(self, ctx) }
+                        { crowd::panel(self, ctx) }
                         { compare::panel(self, ctx) }
                         { panels::how_it_works() }
                         { panels::shortcuts() }
@@ -488,6 +513,16 @@ impl App {
                 }
                 self.show(false);
             }
+            Reply::Varied { frames, structure, variations } => {
+                match crowd::Crowd::from_reply(frames, structure, variations) {
+                    Ok(crowd) => {
+                        self.crowd = Some(crowd);
+                        self.compare = None;
+                    }
+                    Err(error) => self.error = Some(error),
+                }
+                self.show(false);
+            }
             Reply::Failed { message } => self.failed(job, message),
             Reply::Ready | Reply::Crashed { .. } => self.error = Some(format!("the engine answered request {id} out of turn")),
         }
@@ -499,6 +534,7 @@ impl App {
         self.structure = self.structure.min(levels.saturating_sub(1));
         self.training = Training::Trained { levels, note };
         self.pending = None;
+        self.forget_variations();
         // A result still coming from the model before is not this model's.
         self.forget_generation();
         self.generate();
@@ -517,7 +553,7 @@ impl App {
                 self.generate_again = false;
                 self.error = Some(message);
             }
-            Job::Start | Job::Compare => self.error = Some(message),
+            Job::Start | Job::Compare | Job::Variations => self.error = Some(message),
         }
     }
 
@@ -552,6 +588,8 @@ impl App {
         let mut tracks = vec![Track::from_motion("original", &clip.motion, feet)];
         if let Some(outcome) = &self.compare {
             tracks.extend(outcome.rows.iter().map(|row| Track::from_motion(&row.label, &row.motion, feet)));
+        } else if let Some(crowd) = &self.crowd {
+            tracks.extend(crowd.tracks(feet));
         } else if let Some(result) = &self.result {
             tracks.push(Track::from_motion(&format!("result, seed {}", result.seed), &result.motion, feet));
         }
@@ -564,6 +602,7 @@ impl App {
         // Answers to what was asked for the old clip are dropped when they come.
         self.waiting.forget(Job::Model);
         self.waiting.forget(Job::Compare);
+        self.forget_variations();
         self.forget_generation();
         self.model = None;
         self.offered = None;
@@ -600,6 +639,7 @@ impl App {
         self.losses.clear();
         self.result = None;
         self.compare = None;
+        self.forget_variations();
         self.show(false);
     }
 
@@ -629,6 +669,41 @@ impl App {
         self.waiting.is_waiting(Job::Compare)
     }
 
+    pub fn varying(&self) -> bool {
+        self.waiting.is_waiting(Job::Variations)
+    }
+
+    /// Asks for the crowd: `variation_count` results from the seed on, at the target length.
+    fn start_variations(&mut self) {
+        let (Some(clip), Some(frames)) = (&self.clip, self.target_frames()) else { return };
+        let model = self.model.as_ref().and_then(|m| m.id);
+        let (Training::Trained { .. }, Some(model), false) = (&self.training, model, self.varying()) else { return };
+        let request = Request::Variations {
+            model,
+            bvh: clip.text.clone(),
+            frames,
+            seed: self.seed,
+            count: self.variation_count,
+            structure: self.structure,
+        };
+        self.send(Job::Variations, request);
+    }
+
+    /// Makes the crowd's member `index` the result (download, share link with its seed).
+    fn pick_variation(&mut self, index: usize) {
+        let Some(result) = self.crowd.as_mut().and_then(|crowd| crowd.choose(index)) else { return };
+        self.seed = result.seed;
+        self.result = Some(result);
+        self.share_link = None;
+        self.show(false);
+    }
+
+    /// Drops the crowd, and the one being generated: they came from another model or clip.
+    fn forget_variations(&mut self) {
+        self.waiting.forget(Job::Variations);
+        self.crowd = None;
+    }
+
     /// `<input>-<frames>f-seed<seed>.bvh`.
     fn result_name(&self) -> Option<String> {
         let (clip, result) = (self.clip.as_ref()?, self.result.as_ref()?);
@@ -653,8 +728,9 @@ impl App {
         if self.comparing() {
             return;
         }
-        // The GAN's row is its current result, when that has the requested length.
-        let gan = self.result.as_ref().filter(|r| r.motion.frames() == frames).map(|r| (r.text.clone(), r.millis));
+        // Once a model is trained, the engine generates the GAN's row at this length and seed.
+        let model = self.model.as_ref().and_then(|m| m.id).filter(|_| matches!(self.training, Training::Trained { .. }));
+        let gan = model.map(|model| GanRow { model, structure: self.structure });
         let request = Request::Compare { bvh: clip.text.clone(), frames, seed: self.seed, gan };
         self.send(Job::Compare, request);
     }
@@ -678,6 +754,7 @@ impl App {
             "n" => Msg::NewVariation,
             "d" => Msg::Download,
             "c" => Msg::Compare,
+            "v" => Msg::Variations,
             _ => return false,
         };
         event.prevent_default();

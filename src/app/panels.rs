@@ -257,6 +257,7 @@ pub fn shortcuts() -> Html {
         ("n", "new variation"),
         ("d", "download (BVH, glTF or CSV)"),
         ("c", "compare the methods"),
+        ("v", "variations: many results at once"),
         ("drag", "orbit"),
         ("right-drag, shift-drag", "pan"),
         ("wheel", "zoom"),

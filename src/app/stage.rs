@@ -66,12 +66,16 @@ pub fn canvas(app: &App, ctx: &Context<App>) -> Html {
     let onmousemove = with(|v, e| v.pointer_move(e.offset_x() as f64, e.offset_y() as f64));
     let onmouseleave = with(|v, _| _ = v.pointer_up());
     let viewer = app.viewer.clone();
-    // A click on a joint of the original adds or removes it as a contact joint.
+    // A click on a joint of the original adds or removes it as a contact joint; elsewhere on a
+    // figure, it picks that track (a variation of the crowd).
     let onmouseup = ctx.link().batch_callback(move |_: MouseEvent| {
         let viewer = viewer.as_ref()?;
         let (x, y) = viewer.borrow_mut().pointer_up()?;
-        let joint = viewer.borrow().joint_at(x, y)?;
-        Some(Msg::ToggleFoot(joint))
+        let viewer = viewer.borrow();
+        match viewer.joint_at(x, y) {
+            Some(joint) => Some(Msg::ToggleFoot(joint)),
+            None => viewer.track_at(x, y).map(Msg::ClickTrack),
+        }
     });
     let viewer = app.viewer.clone();
     // yew's wheel listener is passive (no preventDefault); the page itself does not scroll.

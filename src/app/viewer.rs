@@ -293,8 +293,7 @@ impl Viewer {
     pub fn joint_at(&self, x: f64, y: f64) -> Option<usize> {
         let track = self.tracks.first()?;
         let ratio = dom::window().device_pixel_ratio();
-        let (width, height) =
-            (self.canvas.client_width().max(1) as f64 * ratio, self.canvas.client_height().max(1) as f64 * ratio);
+        let (width, height) = self.canvas_pixels(ratio);
         let ((x0, y0, w, h), _) = self.viewports(width, height).into_iter().find(|(_, shown)| shown.contains(&0))?;
         let view = View { matrix: self.camera.matrix((w / h) as f32), x0, y0, w, h };
         let (x, y) = (x * ratio, y * ratio);
@@ -302,6 +301,24 @@ impl Viewer {
         let distance = |p: &Vec3| view.project(*p).map(|(px, py)| (px - x).hypot(py - y)).unwrap_or(f64::MAX);
         let (joint, nearest) = pose.iter().map(distance).enumerate().min_by(|a, b| a.1.total_cmp(&b.1))?;
         (nearest <= PICK_RADIUS * ratio).then_some(joint)
+    }
+
+    /// The track drawn alone in the viewport under `(x, y)` in CSS pixels; none where tracks
+    /// share one (the overlay).
+    pub fn track_at(&self, x: f64, y: f64) -> Option<usize> {
+        let ratio = dom::window().device_pixel_ratio();
+        let (width, height) = self.canvas_pixels(ratio);
+        let (x, y) = (x * ratio, y * ratio);
+        let inside = |((x0, y0, w, h), _): &Viewport| (*x0..x0 + w).contains(&x) && (*y0..y0 + h).contains(&y);
+        match self.viewports(width, height).into_iter().find(inside)?.1.as_slice() {
+            [track] => Some(*track),
+            _ => None,
+        }
+    }
+
+    /// The canvas size in device pixels, at `ratio` device pixels per CSS pixel.
+    fn canvas_pixels(&self, ratio: f64) -> (f64, f64) {
+        (self.canvas.client_width().max(1) as f64 * ratio, self.canvas.client_height().max(1) as f64 * ratio)
     }
 
     pub fn zoom(&mut self, delta: f64) {

@@ -6,7 +6,8 @@
 use super::compute::{self, Compute};
 use super::engine::TrainedModel;
 use super::{compare, dom, train};
-use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, js};
+use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, Variation, js};
+use crate::variations;
 use motif_bvh as bvh;
 use motif_motion::Motion;
 use std::cell::{Cell, RefCell};
@@ -95,6 +96,27 @@ fn found(state: &Shared) -> Option<Compute> {
     }
 }
 
+/// The model the request `made_by` made, and the device to run it on.
+fn held(state: &Shared, made_by: Id) -> Result<(Rc<TrainedModel>, Compute), String> {
+    let model = state.borrow().model.clone().filter(|(id, _)| *id == made_by);
+    match (model, found(state)) {
+        (Some((_, model)), Some(compute)) => Ok((model, compute)),
+        _ => Err("the engine no longer holds that model: train or load it again".into()),
+    }
+}
+
+/// One result and its generation time in ms.
+async fn timed_generation(
+    (model, compute): &(Rc<TrainedModel>, Compute),
+    frames: usize,
+    seed: u64,
+    structure: usize,
+) -> Result<(Motion, f64), String> {
+    let start = dom::now_ms();
+    let motion = model.generate(compute, frames, seed, structure).await?;
+    Ok((motion, dom::now_ms() - start))
+}
+
 fn handle(state: &Shared, id: Id, request: Request) {
     match request {
         Request::Start => match &mut state.borrow_mut().device {
@@ -139,30 +161,57 @@ fn handle(state: &Shared, id: Id, request: Request) {
             }
         }
         Request::Generate { model, frames, seed, structure } => {
-            let held = state.borrow().model.clone().filter(|(made_by, _)| *made_by == model);
-            let (Some((_, model)), Some(compute)) = (held, found(state)) else {
-                return fail(id, "the engine no longer holds that model: train or load it again".into());
+            let model = match held(state, model) {
+                Ok(model) => model,
+                Err(message) => return fail(id, message),
             };
             spawn_local(async move {
-                let start = dom::now_ms();
-                match model.generate(&compute, frames, seed, structure).await {
-                    Ok(motion) => answer(
-                        id,
-                        Reply::Generated { bvh: bvh::write(&motion.to_bvh()), seed, structure, millis: dom::now_ms() - start },
-                    ),
+                match timed_generation(&model, frames, seed, structure).await {
+                    Ok((motion, millis)) => {
+                        answer(id, Reply::Generated { bvh: bvh::write(&motion.to_bvh()), seed, structure, millis })
+                    }
                     Err(message) => fail(id, message),
                 }
             });
         }
         Request::Compare { bvh, frames, seed, gan } => {
-            let gan = match gan.map(|(text, millis)| clip(&text).map(|motion| (motion, millis))).transpose() {
-                Ok(gan) => gan,
-                Err(error) => return fail(id, format!("the GAN's result: {error}")),
+            let gan = gan.map(|row| held(state, row.model).map(|model| (model, row.structure))).transpose();
+            let (original, gan) = match (clip(&bvh), gan) {
+                (Ok(original), Ok(gan)) => (original, gan),
+                (Err(error), _) => return fail(id, error),
+                (_, Err(error)) => return fail(id, format!("the GAN's row: {error}")),
             };
-            match clip(&bvh) {
-                Ok(original) => answer(id, Reply::Compared { frames, rows: compare::run(&original, frames, seed, gan) }),
-                Err(error) => fail(id, error),
-            }
+            spawn_local(async move {
+                let gan = match gan {
+                    Some((model, structure)) => match timed_generation(&model, frames, seed, structure).await {
+                        Ok(generated) => Some(generated),
+                        Err(error) => return fail(id, format!("the GAN's row: {error}")),
+                    },
+                    None => None,
+                };
+                answer(id, Reply::Compared { frames, rows: compare::run(&original, frames, seed, gan) });
+            });
+        }
+        Request::Variations { model, bvh, frames, seed, count, structure } => {
+            let prepared = held(state, model).and_then(|model| Ok((model, clip(&bvh)?, variations::seeds(seed, count)?)));
+            let (model, original, seeds) = match prepared {
+                Ok(prepared) => prepared,
+                Err(message) => return fail(id, message),
+            };
+            spawn_local(async move {
+                let mut made = Vec::with_capacity(seeds.len());
+                for seed in seeds {
+                    let (motion, millis) = match timed_generation(&model, frames, seed, structure).await {
+                        Ok(generated) => generated,
+                        Err(message) => return fail(id, format!("variation with seed {seed}: {message}")),
+                    };
+                    let metrics = motif_metrics::evaluate(&original, &motion).values();
+                    made.push(Variation { bvh: bvh::write(&motion.to_bvh()), seed, millis, metrics });
+                    // Other requests (a new clip, Compare) are read between variations.
+                    dom::yield_now().await;
+                }
+                answer(id, Reply::Varied { frames, structure, variations: made });
+            });
         }
         Request::LoadModel { bytes, name, bvh } => match clip(&bvh).and_then(|motion| TrainedModel::load(&bytes, &motion)) {
             Ok(model) => {

@@ -9,6 +9,7 @@ mod export;
 mod filmstrip;
 mod inspect;
 pub mod resize;
+mod variations;
 
 use clap::{Parser, Subcommand};
 use motif_motion::length::{self, Unit};

@@ -3,6 +3,7 @@
 
 use super::eval::read_motion;
 use super::{Failure, Length};
+use burn::prelude::Device;
 use clap::ValueEnum;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
 use motif_methods::Method;
@@ -33,6 +34,10 @@ pub struct Args {
     /// Output BVH file.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Write N results (9 if N is left out) with the seeds --seed, --seed + 1, … (one trained
+    /// model) as OUTPUT-1.bvh … OUTPUT-N.bvh, and print each one's metrics.
+    #[arg(long, value_name = "N", num_args = 0..=1)]
+    pub variations: Option<Option<usize>>,
 }
 
 /// The GAN engine's own options (shared with other commands that run it).
@@ -91,6 +96,10 @@ fn parse_preset(name: &str) -> Result<Preset, String> {
 pub fn run(args: Args) -> Result<(), Failure> {
     let motion = read_motion(&args.input)?;
     let frames = args.length.frames_for(&motion)?;
+    if let Some(count) = args.variations {
+        let count = count.unwrap_or(crate::variations::DEFAULT_COUNT);
+        return super::variations::run(&motion, frames, count, &args);
+    }
     let out = match args.method {
         ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan)?,
         ResizeMethod::Other(method) => motif_methods::run(method, &motion, frames, args.gan.seed),
@@ -101,9 +110,22 @@ pub fn run(args: Args) -> Result<(), Failure> {
 
 /// Trains (or loads) a model for `motion` and generates `frames` frames with it.
 pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Motion, Failure> {
+    let (model, device) = gan_model(motion, frames, args)?;
+    gan_generate(&model, &device, frames, args.seed, args)
+}
+
+/// `frames` frames from `model` with `seed` and the other generation options of `args`.
+pub fn gan_generate(model: &Model, device: &Device, frames: usize, seed: u64, args: &GanArgs) -> Result<Motion, Failure> {
+    let options = GenerateOptions { seed, keep_structure: args.keep_structure, ..GenerateOptions::default() };
+    model.generate(device, frames, &options).map_err(Failure)
+}
+
+/// Trains (or loads, and saves where asked) a model for `motion` that can generate `frames`
+/// frames, and the device it runs on.
+pub fn gan_model(motion: &Motion, frames: usize, args: &GanArgs) -> Result<(Model, Device), Failure> {
     // A GPU refuses a buffer past its limit: what cannot fit is refused before training.
     let (device, max_buffer) = match args.device {
-        DeviceArg::Flex => (burn::prelude::Device::flex(), None),
+        DeviceArg::Flex => (Device::flex(), None),
         DeviceArg::Wgpu => {
             let gpu = motif_gan::device::wgpu().map_err(Failure)?;
             if args.verbose {
@@ -128,17 +150,11 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
     if let Some(path) = &args.save_model {
         std::fs::write(path, model.to_bytes()).map_err(|e| Failure::io(path, e))?;
     }
-    let options = GenerateOptions { seed: args.seed, keep_structure: args.keep_structure, ..GenerateOptions::default() };
-    model.generate(&device, frames, &options).map_err(Failure)
+    Ok((model, device))
 }
 
 /// `output`: the frames to generate after, and the GPU's buffer limit if there is one.
-fn train(
-    motion: &Motion,
-    output: (usize, Option<u64>),
-    args: &GanArgs,
-    device: &burn::prelude::Device,
-) -> Result<Model, Failure> {
+fn train(motion: &Motion, output: (usize, Option<u64>), args: &GanArgs, device: &Device) -> Result<Model, Failure> {
     if let Some(unknown) = args.feet.iter().flatten().find(|name| motion.skeleton.find(name).is_none()) {
         return Err(Failure::flag("feet", format!("the clip has no joint named {unknown:?} (see motif inspect)")));
     }

@@ -13,8 +13,9 @@ pub mod waiting;
 use serde::{Deserialize, Serialize};
 use std::fmt::Display;
 
-/// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`).
-pub const VERSION: u32 = 2;
+/// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`;
+/// 3: `Variations`, and Compare's GAN row generated in the engine from the model).
+pub const VERSION: u32 = 3;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -62,13 +63,25 @@ pub enum Request {
         name: String,
         bvh: String,
     },
-    /// Every method on `bvh` at `frames`; the GAN's current result (BVH, generation ms) joins.
+    /// Every method on `bvh` at `frames`; with `gan`, the GAN's row joins, generated from that
+    /// model at the same length and seed.
     Compare {
         bvh: String,
         frames: usize,
         #[serde(with = "exact")]
         seed: u64,
-        gan: Option<(String, f64)>,
+        gan: Option<GanRow>,
+    },
+    /// `count` results from the model `model`, with the seeds `seed`, `seed + 1`, …, each scored
+    /// against the clip `bvh` (answered by `Varied`).
+    Variations {
+        model: Id,
+        bvh: String,
+        frames: usize,
+        #[serde(with = "exact")]
+        seed: u64,
+        count: usize,
+        structure: usize,
     },
 }
 
@@ -109,6 +122,11 @@ pub enum Reply {
     Compared {
         frames: usize,
         rows: Vec<CompareRow>,
+    },
+    Varied {
+        frames: usize,
+        structure: usize,
+        variations: Vec<Variation>,
     },
     /// The request could not be done, or read: a sentence for the page.
     Failed {
@@ -151,6 +169,25 @@ pub struct CompareRow {
     pub bvh: String,
     pub millis: f64,
     /// `Metrics::values`: `None` where a clip is too short for a window.
+    pub metrics: [Option<f64>; motif_metrics::COLUMN_COUNT],
+}
+
+/// The model whose result is Compare's GAN row, and the structure level to generate it at.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GanRow {
+    pub model: Id,
+    pub structure: usize,
+}
+
+/// One result of `Variations`, scored against the clip.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Variation {
+    pub bvh: String,
+    #[serde(with = "exact")]
+    pub seed: u64,
+    /// Generation time (scoring excluded).
+    pub millis: f64,
+    /// `Metrics::values`, as in `CompareRow`.
     pub metrics: [Option<f64>; motif_metrics::COLUMN_COUNT],
 }
 
@@ -287,7 +324,8 @@ mod tests {
             Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into(), feet: Some(vec!["LPaw".into(), "RPaw".into()]) },
             Request::Cancel { training: 4 },
             Request::LoadModel { bytes: vec![0, 1, 255], name: "a.motif-model".into(), bvh: "HIERARCHY".into() },
-            Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(("MOTION".into(), 3.5)) },
+            Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(GanRow { model: 2, structure: 1 }) },
+            Request::Variations { model: 2, bvh: "HIERARCHY".into(), frames: 9, seed: u64::MAX, count: 9, structure: 0 },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: None },
         ];
         for (id, request) in (1..).zip(requests) {
@@ -303,6 +341,11 @@ mod tests {
             Reply::Loaded { levels: 3, feet: None },
             Reply::Loaded { levels: 3, feet: Some(vec!["LeftToe".into()]) },
             Reply::Compared { frames: 9, rows: vec![row] },
+            Reply::Varied {
+                frames: 9,
+                structure: 1,
+                variations: vec![Variation { bvh: "HIERARCHY".into(), seed: 1 << 60, millis: 2.5, metrics: [Some(0.5); 9] }],
+            },
             Reply::Failed { message: "no".into() },
             Reply::Crashed { message: "panicked".into() },
         ];

@@ -13,6 +13,7 @@ pub enum Job {
     Model,
     Generate,
     Compare,
+    Variations,
 }
 
 #[derive(Debug, Default)]
@@ -125,6 +126,23 @@ mod tests {
         let device = Reply::Device { label: "CPU".into() };
         let answer = Incoming::Answer { job: Job::Start, id: start, reply: device.clone() };
         assert_eq!(waiting.sort(FromWorker::answer(start, device)), answer);
+    }
+
+    #[test]
+    fn variations_are_waited_for_apart_from_a_generation() {
+        let mut waiting = Waiting::default();
+        let crowd = waiting.send(Job::Variations);
+        let generate = waiting.send(Job::Generate);
+        assert_eq!(waiting.id(Job::Variations), Some(crowd), "a generation leaves the crowd coming");
+        let varied = Reply::Varied { frames: 9, structure: 0, variations: Vec::new() };
+        let answer = Incoming::Answer { job: Job::Variations, id: crowd, reply: varied.clone() };
+        assert_eq!(waiting.sort(FromWorker::answer(crowd, varied.clone())), answer);
+        assert!(waiting.is_waiting(Job::Generate));
+        // A new model: the crowd asked of the old one is dropped.
+        let again = waiting.send(Job::Variations);
+        waiting.forget(Job::Variations);
+        assert_eq!(waiting.sort(FromWorker::answer(again, varied)), Incoming::Stale);
+        assert_eq!(waiting.id(Job::Generate), Some(generate));
     }
 
     #[test]

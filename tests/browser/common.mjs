@@ -39,8 +39,9 @@ export async function launch({ webgpu }) {
   return chromium.launch({ executablePath: '/usr/bin/chromium', args, headless: true });
 }
 
-/** A page that records long tasks and console errors from the very start. */
-export async function openPage(browser, url) {
+/** A page that records long tasks and console errors from the very start; `init` runs in it
+ * before any of the page's own scripts. */
+export async function openPage(browser, url, { init } = {}) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
   const page = await context.newPage();
   page.errors = [];
@@ -52,6 +53,7 @@ export async function openPage(browser, url) {
       for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
     }).observe({ type: 'longtask', buffered: true });
   });
+  if (init) await page.addInitScript(init);
   await page.goto(url);
   await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
   return page;
@@ -93,17 +95,24 @@ export async function train(page, frames, { during, trace = false } = {}) {
   await page.selectOption('#preset', 'tiny');
   await page.waitForFunction(() => !document.querySelector('#train').disabled); // the worker found its device
   if ((await page.textContent('#play')) !== 'Pause') await page.keyboard.press(' ');
+  return span(page, async () => {
+    await page.click('#train');
+    await page.waitForSelector('#progress', { timeout: 30_000 });
+    await during?.();
+    await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, {
+      timeout: TRAIN_TIMEOUT,
+    });
+  }, { trace });
+}
+
+/** Runs `work` on `page`; returns its window and, with `trace`, the main thread's tasks during it. */
+export async function span(page, work, { trace = false } = {}) {
   const browser = page.context().browser();
   const path = join(ARTIFACTS, `trace-${Date.now()}.json`);
   // `toplevel` holds every task with its CPU time, and little else (about 1 MB a second).
   if (trace) await browser.startTracing(page, { path, categories: ['toplevel'] });
   const start = await page.evaluate(() => performance.now());
-  await page.click('#train');
-  await page.waitForSelector('#progress', { timeout: 30_000 });
-  await during?.();
-  await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, {
-    timeout: TRAIN_TIMEOUT,
-  });
+  await work();
   const end = await page.evaluate(() => performance.now());
   if (!trace) return { start, end };
   await browser.stopTracing();
