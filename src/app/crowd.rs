@@ -57,12 +57,14 @@ impl Crowd {
         total / self.members.len().max(1) as f64
     }
 
-    /// One track per member, in order, labelled with its seed and scores (the chosen one marked).
+    /// One track per member, in order, labelled with its seed and scores, two to a line, to fit a
+    /// small viewport (the chosen one marked).
     pub fn tracks(&self, feet: &[usize]) -> Vec<Track> {
         let tracks = self.members.iter().enumerate().map(|(k, member)| {
             let mark = if self.chosen == Some(k) { "✓ " } else { "" };
             let scores: Vec<String> = scores(&member.metrics).iter().map(|(label, value)| format!("{label} {value}")).collect();
-            Track::from_motion(&format!("{mark}seed {} · {}", member.seed, scores.join(" · ")), &member.motion, feet)
+            let lines: Vec<String> = scores.chunks(2).map(|pair| pair.join(" · ")).collect();
+            Track::from_motion(&format!("{mark}seed {}\n{}", member.seed, lines.join("\n")), &member.motion, feet)
         });
         tracks.collect()
     }

@@ -414,8 +414,11 @@ impl Viewer {
                 let mut y = y0 + 18.0 * ratio;
                 for &index in &shown {
                     c.set_fill_style_str(theme.tracks[index % theme.tracks.len()]);
-                    let _ = c.fill_text(&self.tracks[index].label, x0 + 10.0 * ratio, y);
-                    y += 16.0 * ratio;
+                    // A label's lines (a variation's scores) stack, to fit a small viewport.
+                    for line in self.tracks[index].label.lines() {
+                        let _ = c.fill_text(line, x0 + 10.0 * ratio, y);
+                        y += 16.0 * ratio;
+                    }
                 }
             }
             c.restore();

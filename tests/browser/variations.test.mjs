@@ -37,11 +37,11 @@ async function cells(tracks) {
   return Array.from({ length: tracks }, (_, i) => ({ x: box.x + (i % columns) * w, y: box.y + Math.floor(i / columns) * h, width: w, height: h }));
 }
 
-/** How many pixels of a track colour each cell holds, below its label line (labels share the colour). */
+/** How many pixels of a track colour each cell holds, below its three label lines (labels share the colour). */
 async function figurePixels(tracks) {
   const counts = [];
   for (const cell of await cells(tracks)) {
-    const clip = { x: cell.x + 2, y: cell.y + 30, width: cell.width - 4, height: cell.height - 32 };
+    const clip = { x: cell.x + 2, y: cell.y + 60, width: cell.width - 4, height: cell.height - 62 };
     const png = (await page.screenshot({ clip })).toString('base64');
     counts.push((await colourPixels(page, png, TRACK_COLOURS)).count);
   }
