@@ -17,6 +17,7 @@ mod panels;
 mod plot;
 mod share;
 mod stage;
+mod store;
 mod train;
 mod viewer;
 mod worker;
@@ -77,6 +78,11 @@ pub enum Msg {
     VariationCount(usize),
     PickVariation(usize),
     CloseVariations,
+    /// What the browser keeps for the clip whose key is given (`store`).
+    Shelf(String, Result<Option<store::Kept>, String>),
+    /// The model of the clip whose key is given was kept, or why not.
+    Stored(String, Result<(), String>),
+    UseKept,
 }
 
 /// The training panel's state (the model runs in the worker; the page keeps its file).
@@ -137,6 +143,8 @@ pub struct App {
     /// The variations shown as a crowd, and how many the next request asks for.
     crowd: Option<crowd::Crowd>,
     variation_count: usize,
+    /// The clip's model kept in the browser from an earlier visit, or why none is kept.
+    shelf: store::Shelf,
     /// A share link being reproduced: train and generate once the clip and device are ready.
     pending: Option<share::Link>,
     /// Keeps the page-wide keyboard listener alive.
@@ -178,6 +186,7 @@ impl Component for App {
             compare: None,
             crowd: None,
             variation_count: crate::variations::DEFAULT_COUNT,
+            shelf: store::Shelf::Unknown,
             pending: None,
             _keys: keys,
         };
@@ -231,6 +240,8 @@ impl Component for App {
                 self.loading = None;
                 match text.and_then(|text| Clip::parse(source, text)) {
                     Ok(clip) => {
+                        let key = store::key(&clip.text);
+                        ctx.link().send_future(async move { Msg::Shelf(key.clone(), store::load(&key).await) });
                         self.clip = Some(clip);
                         self.error = None;
                         self.reset_results();
@@ -337,6 +348,26 @@ impl Component for App {
                 self.forget_variations();
                 self.show(false);
             }
+            Msg::Shelf(key, kept) if self.clip_key().as_ref() == Some(&key) => {
+                self.shelf = match kept {
+                    Ok(Some(kept)) => store::Shelf::Offered(kept),
+                    Ok(None) => store::Shelf::Unknown,
+                    Err(why) => store::Shelf::Unavailable(why),
+                }
+            }
+            Msg::Stored(key, stored) if self.clip_key().as_ref() == Some(&key) => {
+                self.shelf = match stored {
+                    Ok(()) => store::Shelf::Kept,
+                    Err(why) => store::Shelf::Unavailable(why),
+                }
+            }
+            // About a clip no longer shown.
+            Msg::Shelf(..) | Msg::Stored(..) => return false,
+            Msg::UseKept => {
+                if let store::Shelf::Offered(kept) = std::mem::take(&mut self.shelf) {
+                    self.load_model("the last model kept in this browser".into(), kept.bytes);
+                }
+            }
         }
         true
     }
@@ -373,6 +404,7 @@ impl Component for App {
                         { panels::status(self) }
                         { panels::clip(self, ctx) }
                         { panels::resize(self, ctx) }
+                        { store::panel(self, ctx) }
                         { panels::result(self, ctx) }
                         { crowd::panel(self, ctx) }
                         { compare::panel(self, ctx) }
@@ -449,7 +481,13 @@ impl App {
 
     fn engine_message(&mut self, ctx: &Context<Self>, message: FromWorker) {
         match self.waiting.sort(message) {
-            Incoming::Answer { job, id, reply } => self.engine_reply(job, id, reply),
+            Incoming::Answer { job, id, reply } => {
+                let trained = matches!(reply, Reply::Trained { .. });
+                self.engine_reply(job, id, reply);
+                if trained {
+                    self.keep_model(ctx);
+                }
+            }
             Incoming::Notice(Reply::Crashed { message }) => self.engine_crashed(ctx, message),
             Incoming::Notice(Reply::Failed { message }) => self.error = Some(message),
             Incoming::Notice(_) => self.error = Some("the engine sent an answer to no request".into()),
@@ -667,6 +705,20 @@ impl App {
 
     pub fn comparing(&self) -> bool {
         self.waiting.is_waiting(Job::Compare)
+    }
+
+    /// The shown clip's key in the browser's model store.
+    fn clip_key(&self) -> Option<String> {
+        self.clip.as_ref().map(|clip| store::key(&clip.text))
+    }
+
+    /// Keeps the model just trained in the browser, for this clip's next visit.
+    fn keep_model(&mut self, ctx: &Context<Self>) {
+        let (Some(key), Some(model), Training::Trained { levels, .. }) = (self.clip_key(), &self.model, &self.training) else {
+            return;
+        };
+        let kept = store::Kept { bytes: model.bytes.clone(), preset: self.preset.clone(), levels: *levels };
+        ctx.link().send_future(async move { Msg::Stored(key.clone(), store::save(&key, &kept).await) });
     }
 
     pub fn varying(&self) -> bool {
