@@ -9,6 +9,7 @@ mod cli;
 mod player;
 #[cfg(any(target_arch = "wasm32", test))]
 mod protocol;
+mod variations;
 #[cfg(any(target_arch = "wasm32", test))]
 mod view;
 
