@@ -259,6 +259,40 @@ fn resize_refuses_a_structure_level_past_the_finest() {
 }
 
 #[test]
+fn what_cannot_fit_webgpus_default_limits_is_refused_before_training() {
+    // 33 000 frames at 30 fps train within 128 MiB per buffer (balanced: 128 channels wide at
+    // most), but 8× of them, with an expansion's margins, does not.
+    let clip = swinging_file("eighteen-minutes.bvh", 33_000);
+    let out = scratch("too-long.bvh");
+    // Without a runtime directory the Vulkan loader's Wayland probe prints its own complaint.
+    let runtime = scratch("runtime");
+    std::fs::create_dir_all(&runtime).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_motif"))
+        .args(["resize", &clip, "--ratio", "8", "--device", "webgpu", "-o", out.to_str().unwrap()])
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(run.stderr).unwrap();
+    if stderr.starts_with("no wgpu device") {
+        // scripts/setup-test.sh installs lavapipe, so under CI this fails.
+        return motif_testdata::absent(&format!("a wgpu device ({})", stderr.trim_end()));
+    }
+    assert!(!run.status.success() && !out.exists(), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
+    // 8 × 33 000 frames and 40 at each end (the coarsest level's receptive field), 4 bytes each.
+    let line = stderr.trim_end();
+    assert!(
+        line.starts_with("motif: a result of 264000 frames needs a 128.9 MiB buffer (264080 frames × 128 channels"),
+        "{line}"
+    );
+    assert!(line.contains("past this GPU's 128.0 MiB limit on one storage buffer (WebGPU's default is 128 MiB)"), "{line}");
+    // What fits: the most frames whose run stays within the limit, under 8×.
+    let fits: f64 = line.rsplit("at most ").next().and_then(|tail| tail.split(' ').next()?.parse().ok()).unwrap();
+    assert!(line.ends_with(&format!("at most {fits} frames ({:.2}× the clip) fit", fits / 33_000.0)), "{line}");
+    assert!((262_000.0..264_000.0).contains(&fits), "{line}");
+}
+
+#[test]
 fn a_negative_seed_is_a_one_line_usage_error() {
     let line = refusal(&["compare", "{}", "--ratio", "2", "--no-gan", "--seed", "-1"]);
     assert!(line.starts_with("motif: invalid value '-1' for '--seed <SEED>'"), "{line}");

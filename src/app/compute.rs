@@ -3,6 +3,7 @@
 
 use burn::prelude::Device;
 use burn::tensor::wgpu::wgpu;
+use motif_gan::fit::Limit;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use wasm_bindgen::JsCast;
@@ -13,8 +14,8 @@ pub struct Compute {
     /// What the panel says about the device, e.g. "WebGPU: SwiftShader Device".
     pub label: String,
     pub gpu: bool,
-    /// The most bytes one GPU buffer may hold; `None` on the CPU.
-    pub max_buffer: Option<u64>,
+    /// What the largest buffer of a run may hold: the GPU's limit, or wasm memory's on the CPU.
+    pub limit: Limit,
     /// Set by wgpu's device-lost callback; training then moves to the CPU.
     pub lost: Arc<AtomicBool>,
 }
@@ -29,7 +30,7 @@ impl Compute {
             device: Device::flex(),
             label: format!("CPU (burn's flex backend in wasm): {reason}. Training works, only slower."),
             gpu: false,
-            max_buffer: None,
+            limit: Limit::Wasm,
             lost: Arc::default(),
         }
     }
@@ -52,8 +53,8 @@ pub async fn acquire() -> Compute {
             let flag = lost.clone();
             // Runs on some later turn of the event loop; the training loop polls the flag.
             setup.device.set_device_lost_callback(move |_reason, _message| flag.store(true, Ordering::Relaxed));
-            let max_buffer = Some(motif_gan::fit::max_buffer(&setup.device.limits()));
-            Compute { device, label: format!("WebGPU: {name}{fallback}"), gpu: true, max_buffer, lost }
+            let limit = Limit::gpu(&setup.device.limits());
+            Compute { device, label: format!("WebGPU: {name}{fallback}"), gpu: true, limit, lost }
         }
         // wgpu's message lists every backend it tried; the gist is that WebGPU gave no adapter.
         Err(error) => {

@@ -3,7 +3,6 @@
 
 use super::compute::Compute;
 use crate::protocol::{Point, Status};
-use burn::prelude::Device;
 use motif_gan::{self as gan, Config, Preset, Trainer};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
@@ -25,24 +24,23 @@ fn config(preset: &str) -> Result<Config, String> {
 
 pub struct TrainingRun {
     trainer: Trainer,
+    config: Config,
     prepared: gan::Prepared,
     last_losses: gan::Losses,
 }
 
 impl TrainingRun {
     /// `feet` names the contact joints; none: those found from the motion. Refused with a sentence
-    /// where the clip's buffers cannot fit the GPU.
+    /// where the clip's buffers cannot fit the device.
     pub fn start(motion: &Motion, preset: &str, feet: Option<Vec<String>>, compute: &Compute) -> Result<TrainingRun, String> {
         let config = config(preset)?;
         if let Some(unknown) = feet.iter().flatten().find(|name| motion.skeleton.find(name).is_none()) {
             return Err(format!("the clip has no joint named {unknown:?} to stand on"));
         }
         let prepared = gan::Prepared::new(motion, FeatureOptions { feet, ..FeatureOptions::default() })?;
-        if let Some(limit) = compute.max_buffer {
-            prepared.check_training(&config, limit)?;
-        }
-        let trainer = Trainer::new(prepared.train_data(), config, &compute.device).map_err(|e| e.to_string())?;
-        Ok(TrainingRun { trainer, prepared, last_losses: gan::Losses::default() })
+        prepared.check_training(&config, compute.limit)?;
+        let trainer = Trainer::new(prepared.train_data(), config.clone(), &compute.device).map_err(|e| e.to_string())?;
+        Ok(TrainingRun { trainer, config, prepared, last_losses: gan::Losses::default() })
     }
 
     /// One iteration: the smallest unit of work the trainer has.
@@ -72,8 +70,10 @@ impl TrainingRun {
     }
 
     /// The same training on another device: trained levels carry over, the current one restarts.
-    pub fn continue_on(self, device: &Device) -> TrainingRun {
-        TrainingRun { trainer: self.trainer.continue_on(device), ..self }
+    /// Refused with a sentence where the clip cannot fit that device.
+    pub fn continue_on(self, compute: &Compute) -> Result<TrainingRun, String> {
+        self.prepared.check_training(&self.config, compute.limit)?;
+        Ok(TrainingRun { trainer: self.trainer.continue_on(&compute.device), ..self })
     }
 
     /// The model from the levels trained so far (all of them when training ran to the end).
@@ -91,11 +91,9 @@ impl TrainedModel {
         self.0.gan.generators.len()
     }
 
-    /// Refused with a sentence, before anything is allocated, where the output cannot fit the GPU.
+    /// Refused with a sentence, before anything is allocated, where the output cannot fit the device.
     pub async fn generate(&self, compute: &Compute, frames: usize, seed: u64, structure: usize) -> Result<Motion, String> {
-        if let Some(limit) = compute.max_buffer {
-            self.0.check_generation(frames, limit)?;
-        }
+        self.0.check_generation(frames, compute.limit)?;
         let options = gan::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
         self.0.generate_async(&compute.device, frames, &options).await
     }

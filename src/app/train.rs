@@ -55,7 +55,7 @@ pub async fn run(
             Err(TrainError::Device(error)) if compute.gpu => {
                 let level = training.level();
                 compute = Compute::cpu("the GPU device was lost");
-                training = training.continue_on(&compute.device);
+                training = training.continue_on(&compute).map_err(|e| format!("the GPU was lost, and on the CPU {e}"))?;
                 // wgpu's message runs to many lines of causes; the first says what happened.
                 let error = error.lines().next().unwrap_or_default().to_string();
                 moved = Some(format!("the GPU was lost during level {} ({error}); training went on on the CPU", level + 1));

@@ -17,6 +17,9 @@ pub enum DeviceArg {
     Flex,
     /// GPU through wgpu (Vulkan, Metal or DX12).
     Wgpu,
+    /// wgpu held to WebGPU's default limits (128 MiB per storage buffer): what fits the app in a
+    /// browser that grants no more.
+    Webgpu,
 }
 
 #[derive(clap::Args)]
@@ -102,14 +105,18 @@ pub fn run(args: Args) -> Result<(), Failure> {
 /// Trains (or loads) a model for `motion` and generates `frames` frames with it.
 pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Motion, Failure> {
     // A GPU refuses a buffer past its limit: what cannot fit is refused before training.
-    let (device, max_buffer) = match args.device {
-        DeviceArg::Flex => (burn::prelude::Device::flex(), None),
-        DeviceArg::Wgpu => {
-            let gpu = motif_gan::device::wgpu().map_err(Failure)?;
+    let gpu = match args.device {
+        DeviceArg::Flex => None,
+        DeviceArg::Wgpu => Some(motif_gan::device::wgpu()),
+        DeviceArg::Webgpu => Some(motif_gan::device::wgpu_default_limits()),
+    };
+    let (device, limit) = match gpu.transpose().map_err(Failure)? {
+        None => (burn::prelude::Device::flex(), None),
+        Some(gpu) => {
             if args.verbose {
                 eprintln!("wgpu adapter: {}", gpu.adapter);
             }
-            (gpu.device, Some(gpu.max_buffer))
+            (gpu.device, Some(gpu.limit))
         }
     };
     let model = match &args.model {
@@ -118,12 +125,12 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
             let model = Model::from_bytes(&bytes).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
             model.check_skeleton(&motion.skeleton).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
             check_structure(args.keep_structure, model.gan.generators.len())?;
-            if let Some(limit) = max_buffer {
-                model.check_generation(frames, limit).map_err(Failure)?;
+            if let Some(limit) = limit {
+                model.check_generation(frames, limit).map_err(too_big)?;
             }
             model
         }
-        None => train(motion, (frames, max_buffer), args, &device)?,
+        None => train(motion, (frames, limit), args, &device)?,
     };
     if let Some(path) = &args.save_model {
         std::fs::write(path, model.to_bytes()).map_err(|e| Failure::io(path, e))?;
@@ -132,10 +139,15 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
     model.generate(&device, frames, &options).map_err(Failure)
 }
 
+/// What does not fit the GPU ([`motif_gan::fit`]), as the one line the CLI fails with.
+fn too_big(why: String) -> Failure {
+    Failure(format!("motif: {why}"))
+}
+
 /// `output`: the frames to generate after, and the GPU's buffer limit if there is one.
 fn train(
     motion: &Motion,
-    output: (usize, Option<u64>),
+    output: (usize, Option<motif_gan::fit::Limit>),
     args: &GanArgs,
     device: &burn::prelude::Device,
 ) -> Result<Model, Failure> {
@@ -147,8 +159,8 @@ fn train(
     let preset = args.preset;
     let config = Config { seed: args.seed, ..Config::preset(preset) };
     if let (frames, Some(limit)) = output {
-        prepared.check_training(&config, limit).map_err(Failure)?;
-        prepared.check_generation(&config, frames, limit).map_err(Failure)?;
+        prepared.check_training(&config, limit).map_err(too_big)?;
+        prepared.check_generation(&config, frames, limit).map_err(too_big)?;
     }
     let mut trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| Failure(e.to_string()))?;
     check_structure(args.keep_structure, trainer.lengths().len())?;

@@ -9,8 +9,8 @@ pub struct Gpu {
     pub device: Device,
     /// e.g. "llvmpipe (LLVM 15.0.6, 256 bits)" on lavapipe.
     pub adapter: String,
-    /// The most bytes one buffer may hold ([`crate::fit`]).
-    pub max_buffer: u64,
+    /// What its largest buffer may hold ([`crate::fit`]).
+    pub limit: crate::fit::Limit,
 }
 
 /// The wgpu device at the adapter's own limits, as burn opens it. Opened once per process: later
@@ -21,7 +21,7 @@ pub fn wgpu() -> Result<Gpu, String> {
     static WGPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
     WGPU.get_or_init(|| {
         let (device, setup) = Device::wgpu_options().init_with_setup().map_err(|e| format!("no wgpu device: {e}"))?;
-        Ok(Gpu { device, adapter: setup.adapter.get_info().name, max_buffer: crate::fit::max_buffer(&setup.device.limits()) })
+        Ok(Gpu { device, adapter: setup.adapter.get_info().name, limit: crate::fit::Limit::gpu(&setup.device.limits()) })
     })
     .clone()
 }
@@ -44,16 +44,16 @@ pub fn wgpu_default_limits() -> Result<Gpu, String> {
     };
     let (device, queue) = pollster::block_on(adapter.request_device(&descriptor)).map_err(|e| fail(&e))?;
     let (adapter_name, backend) = (adapter.get_info().name, adapter.get_info().backend);
-    let max_buffer = crate::fit::max_buffer(&device.limits());
+    let limit = crate::fit::Limit::gpu(&device.limits());
     let setup = WgpuSetup { instance, adapter, device, queue, backend };
     let device = Device::wgpu_options().setup(setup).init().map_err(|e| fail(&e))?;
-    Ok(Gpu { device, adapter: adapter_name, max_buffer })
+    Ok(Gpu { device, adapter: adapter_name, limit })
 }
 
 /// The browser's WebGPU device (call once, before creating any tensor on it).
 pub async fn wgpu_async() -> Result<Gpu, String> {
     let (device, setup) = Device::wgpu_options().init_with_setup_async().await.map_err(|e| format!("no WebGPU device: {e}"))?;
-    Ok(Gpu { device, adapter: setup.adapter.get_info().name, max_buffer: crate::fit::max_buffer(&setup.device.limits()) })
+    Ok(Gpu { device, adapter: setup.adapter.get_info().name, limit: crate::fit::Limit::gpu(&setup.device.limits()) })
 }
 
 #[cfg(test)]
@@ -115,8 +115,8 @@ mod tests {
         // Issue 10: dense resampling matrices made 8× of a long clip overflow WebGPU's default
         // 128 MiB storage binding; two-tap resampling keeps every buffer linear in the length.
         let Some(text) = motif_testdata::text("cmu_01_01_fairmotion.bvh") else { return };
-        let Some(Gpu { device: gpu, max_buffer, .. }) = lavapipe(wgpu_default_limits) else { return };
-        assert_eq!(max_buffer, crate::fit::DEFAULT_MAX_BINDING);
+        let Some(Gpu { device: gpu, limit, .. }) = lavapipe(wgpu_default_limits) else { return };
+        assert_eq!(limit, crate::fit::Limit::Gpu(crate::fit::DEFAULT_MAX_BINDING));
         let motion = Motion::from_bvh(&motif_bvh::read(&text).unwrap());
         assert!(motion.frames() >= 2700, "{} frames", motion.frames());
         let prepared = Prepared::new(&motion, FeatureOptions::default()).unwrap();
@@ -126,7 +126,7 @@ mod tests {
         }
         let model = prepared.into_model(trainer.finish().unwrap());
         let frames = 8 * motion.frames();
-        assert_eq!(model.check_generation(frames, max_buffer), Ok(()));
+        assert_eq!(model.check_generation(frames, limit), Ok(()));
         let out = model.generate(&gpu, frames, &GenerateOptions::default()).unwrap();
         assert_eq!(out.frames(), frames);
         assert!(out.rotations.iter().all(|q| q.is_finite()) && out.translations.iter().all(|p| p.is_finite()));

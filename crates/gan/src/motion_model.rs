@@ -44,6 +44,11 @@ impl Prepared {
         working_frames(frames, self.input_frame_time, self.features.template.frame_time)
     }
 
+    /// The clip's length at the input's frame rate, as the working rate keeps it.
+    pub fn input_frames(&self) -> usize {
+        working_frames(self.features.frames, self.features.template.frame_time, self.input_frame_time)
+    }
+
     /// What the trainer needs: the feature matrix and the foot chains for the contact loss.
     pub fn train_data(&self) -> TrainData {
         TrainData {
