@@ -2,11 +2,12 @@
 //! clip (the CMU 01_01 walk brought to 30 fps and looped), on flex and on wgpu held to WebGPU's
 //! default limits (lavapipe here: its buffers are host memory, so the process's RSS counts them).
 //!
-//! `cargo bench --bench memory [-- seconds=60,300 devices=flex,wgpu iterations=3]`: a markdown
-//! table. Each case runs in a fresh child process (this binary, `case …`), since the peak RSS
-//! (`VmHWM`) only grows; "device only" is a child that opens the device and reads the clip, the
-//! floor under every other row. Training uses the balanced widths with `iterations` per level:
-//! memory does not depend on how many.
+//! `cargo bench --bench memory [-- seconds=60,300 devices=flex,wgpu iterations=3 long_iterations=1]`:
+//! a markdown table. Each case runs in a fresh child process (this binary, `case …`), since the
+//! peak RSS (`VmHWM`) only grows; "device only" is a child that opens the device and reads the
+//! clip, the floor under every other row. Training uses the balanced widths with `iterations` per
+//! level on flex's shortest clip and `long_iterations` on the longer clips and on wgpu (so that a
+//! run of every row stays short): memory does not depend on how many, time does.
 
 use burn::prelude::Device;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
@@ -103,6 +104,7 @@ fn main() {
     let mut seconds = vec!["60".to_string(), "300".to_string()];
     let mut devices = vec!["flex".to_string(), "wgpu".to_string()];
     let mut iterations = "3".to_string();
+    let mut long_iterations = "1".to_string();
     for arg in &args {
         let (key, value) = arg.split_once('=').expect("key=value");
         let list = || value.split(',').map(String::from).collect();
@@ -110,6 +112,7 @@ fn main() {
             "seconds" => seconds = list(),
             "devices" => devices = list(),
             "iterations" => iterations = value.to_string(),
+            "long_iterations" => long_iterations = value.to_string(),
             _ => panic!("unknown setting {key}"),
         }
     }
@@ -120,6 +123,12 @@ fn main() {
         motif_testdata::absent("a wgpu device for the wgpu rows");
         devices.retain(|d| d != "wgpu");
     }
+    let shortest = seconds.iter().filter_map(|s| s.parse::<usize>().ok()).min();
+    println!(
+        "Training: balanced widths, {iterations} iterations per level on the {}-s clip on flex, {long_iterations} on \
+         longer clips and on wgpu (peak memory does not depend on the count; time does).\n",
+        shortest.unwrap_or(0)
+    );
     println!("| clip | device | case | output frames | peak RSS (MB) | time (s) |");
     println!("|---|---|---|---|---|---|");
     for s in &seconds {
@@ -134,7 +143,8 @@ fn main() {
                 println!("| {s} s ({frames} f at 30 fps) | {device} | {case} | {output} | {cell} |");
             };
             row("device only".into(), "–".into(), &["idle", s, device]);
-            row(format!("train, balanced widths, {iterations} it/level"), "–".into(), &["train", s, device, &iterations]);
+            let count = if device == "flex" && s.parse().ok() == shortest { &iterations } else { &long_iterations };
+            row(format!("train, balanced widths, {count} it/level"), "–".into(), &["train", s, device, count]);
             for ratio in RATIOS {
                 let out = (frames as f64 * ratio).round();
                 row(format!("generate {ratio}×"), format!("{out}"), &["generate", s, device, &ratio.to_string()]);
