@@ -97,7 +97,8 @@ impl Source {
 
 pub struct Clip {
     pub source: Source,
-    /// The file as read, sent as is to the engine worker.
+    /// The file's text as read (decoded from Latin-1 where it was not UTF-8), sent as is to the
+    /// engine worker.
     pub text: String,
     pub bvh: Bvh,
     pub motion: Motion,
@@ -110,9 +111,14 @@ pub struct Clip {
 }
 
 impl Clip {
-    /// Parses `text`; the error names the source and the reader's line (and column).
-    pub fn parse(source: Source, text: String) -> Result<Clip, String> {
-        let bvh = read(&text).map_err(|e| format!("{}: {e}", source.describe()))?;
+    /// Reads a file's bytes as the CLI does (8-bit joint names with a warning, binary data
+    /// refused); the error names the source and the reader's line (and column).
+    pub fn parse(source: Source, bytes: &[u8]) -> Result<Clip, String> {
+        let failed = |error: bvh::ParseError| format!("{}: {}", source.describe(), describe(&error));
+        let decoded = bvh::decode(bytes).map_err(failed)?;
+        let mut bvh = bvh::read(&decoded.text).map_err(failed)?;
+        bvh.warnings.splice(0..0, decoded.warning);
+        let text = decoded.text.into_owned();
         let motion = Motion::from_bvh(&bvh);
         let performance_frames = motion.performance_frames();
         let feet = contacts::find_feet_in(&motion);
@@ -164,8 +170,10 @@ pub fn plural(n: usize) -> &'static str {
 
 /// Reads BVH text; the error gives the reader's line (and column) and message.
 pub fn read(text: &str) -> Result<Bvh, String> {
-    bvh::read(text).map_err(|error| {
-        let column = error.column.map(|c| format!(", column {c}")).unwrap_or_default();
-        format!("line {}{column}: {}", error.line, error.message)
-    })
+    bvh::read(text).map_err(|error| describe(&error))
+}
+
+fn describe(error: &bvh::ParseError) -> String {
+    let column = error.column.map(|c| format!(", column {c}")).unwrap_or_default();
+    format!("line {}{column}: {}", error.line, error.message)
 }

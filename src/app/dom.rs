@@ -48,13 +48,7 @@ pub fn js_error(value: &JsValue) -> String {
     value.as_string().unwrap_or_else(|| format!("{value:?}"))
 }
 
-/// The text of a user-picked or dropped file.
-pub async fn file_text(file: &web_sys::File) -> Result<String, String> {
-    let text = JsFuture::from(file.text()).await.map_err(|e| js_error(&e))?;
-    text.as_string().ok_or_else(|| "the file is not text".to_string())
-}
-
-/// The bytes of a user-picked file (model files).
+/// The bytes of a user-picked or dropped file.
 pub async fn file_bytes(file: &web_sys::File) -> Result<Vec<u8>, String> {
     let buffer = JsFuture::from(file.array_buffer()).await.map_err(|e| js_error(&e))?;
     Ok(Uint8Array::new(&buffer).to_vec())
@@ -80,7 +74,7 @@ pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
 }
 
 /// Fetches a clip the user's `?clip=` link names, explaining the failures people actually hit.
-pub async fn fetch_text(url: &str) -> Result<String, String> {
+pub async fn fetch_bytes(url: &str) -> Result<Vec<u8>, String> {
     let response = JsFuture::from(window().fetch_with_str(url)).await.map_err(|e| {
         format!(
             "could not fetch {url}: {}. The server may be unreachable, or it does not allow other sites \
@@ -92,9 +86,9 @@ pub async fn fetch_text(url: &str) -> Result<String, String> {
     if !response.ok() {
         return Err(format!("could not fetch {url}: the server answered {} {}", response.status(), response.status_text()));
     }
-    let text = response.text().map_err(|e| js_error(&e))?;
-    let text = JsFuture::from(text).await.map_err(|e| format!("could not read {url}: {}", js_error(&e)))?;
-    text.as_string().ok_or_else(|| format!("{url} is not text"))
+    let buffer = response.array_buffer().map_err(|e| js_error(&e))?;
+    let buffer = JsFuture::from(buffer).await.map_err(|e| format!("could not read {url}: {}", js_error(&e)))?;
+    Ok(Uint8Array::new(&buffer).to_vec())
 }
 
 /// The value of `name` in the page's query string.

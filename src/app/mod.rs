@@ -42,7 +42,7 @@ pub fn start() {
 }
 
 pub enum Msg {
-    Load(Source, Result<String, String>),
+    Load(Source, Result<Vec<u8>, String>),
     Dragging(bool),
     OpenFile(web_sys::File),
     OpenDemo(Demo),
@@ -177,7 +177,7 @@ impl Component for App {
             Some(url) => {
                 let source = Source::Url(url.clone());
                 app.loading = Some(format!("Loading {url} …"));
-                ctx.link().send_future(async move { Msg::Load(source, dom::fetch_text(&url).await) });
+                ctx.link().send_future(async move { Msg::Load(source, dom::fetch_bytes(&url).await) });
             }
             None => {
                 let demo = shared.clip.as_deref().and_then(Demo::from_name).unwrap_or(Demo::Dance);
@@ -215,9 +215,9 @@ impl Component for App {
 
     fn update(&mut self, ctx: &Context<Self>, msg: Msg) -> bool {
         match msg {
-            Msg::Load(source, text) => {
+            Msg::Load(source, bytes) => {
                 self.loading = None;
-                match text.and_then(|text| Clip::parse(source, text)) {
+                match bytes.and_then(|bytes| Clip::parse(source, &bytes)) {
                     Ok(clip) => {
                         self.clip = Some(clip);
                         self.error = None;
@@ -238,9 +238,9 @@ impl Component for App {
                 self.dragging = false;
                 let name = file.name();
                 self.loading = Some(format!("Reading {name} …"));
-                ctx.link().send_future(async move { Msg::Load(Source::File(name), dom::file_text(&file).await) });
+                ctx.link().send_future(async move { Msg::Load(Source::File(name), dom::file_bytes(&file).await) });
             }
-            Msg::OpenDemo(demo) => ctx.link().send_message(Msg::Load(Source::Demo(demo), Ok(demo.text().to_string()))),
+            Msg::OpenDemo(demo) => ctx.link().send_message(Msg::Load(Source::Demo(demo), Ok(demo.text().as_bytes().to_vec()))),
             Msg::Key(event) => return self.key(ctx, event),
             Msg::Player(action) => {
                 if let Some(viewer) = &self.viewer {

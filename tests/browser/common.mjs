@@ -61,13 +61,15 @@ export async function screenshot(page, name) {
   await page.screenshot({ path: join(ARTIFACTS, `${name}.png`) });
 }
 
-/** Drops `text` as a file named `name` on the page through a real DataTransfer drop event. */
-export async function dropFile(page, name, text) {
-  const transfer = await page.evaluateHandle(([name, text]) => {
+/** Drops `content` (text, or bytes as a Buffer or Uint8Array) as a file named `name` on the page
+ * through a real DataTransfer drop event. */
+export async function dropFile(page, name, content) {
+  const data = typeof content === 'string' ? { text: content } : { bytes: Array.from(content) };
+  const transfer = await page.evaluateHandle(([name, data]) => {
     const transfer = new DataTransfer();
-    transfer.items.add(new File([text], name, { type: 'text/plain' }));
+    transfer.items.add(new File([data.text ?? new Uint8Array(data.bytes)], name, { type: 'text/plain' }));
     return transfer;
-  }, [name, text]);
+  }, [name, data]);
   await page.dispatchEvent('.app', 'dragover', { dataTransfer: transfer });
   await page.dispatchEvent('.app', 'drop', { dataTransfer: transfer });
 }

@@ -2,7 +2,11 @@
 // ?clip= link to a host without CORS is explained.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { CLIP, colourPixels, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, longTasks } from './common.mjs';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  CLIP, ROOT, colourPixels, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, longTasks,
+} from './common.mjs';
 
 let srv, browser;
 before(async () => { srv = await servers(); browser = await launch({ webgpu: false }); });
@@ -39,6 +43,28 @@ test('a malformed file shows the line-numbered message and the previous clip sta
   assert.match(await page.textContent('#source'), /demo/, 'the demo is still the loaded clip');
   assert.equal(await page.textContent('#clip'), summary);
   await screenshot(page, 'malformed');
+});
+
+test('a Latin-1 file loads with a warning naming its line, and a binary file is not a BVH file', async () => {
+  // The demo clip with its root renamed in Latin-1 (é is the single byte 0xe9), as 8-bit
+  // exporters write names: invalid UTF-8, which File.text() would have turned into U+FFFD.
+  const demo = readFileSync(join(ROOT, 'www/demo.bvh'));
+  const at = demo.indexOf('ROOT Hips') + 'ROOT '.length;
+  const latin1 = Buffer.concat([demo.subarray(0, at), Buffer.from('Hanche_\xe9', 'latin1'), demo.subarray(at + 'Hips'.length)]);
+  const line = demo.subarray(0, at).toString().split('\n').length;
+  const page = await openPage(browser, srv.app + '/');
+  await dropFile(page, 'latin1.bvh', latin1);
+  await page.waitForFunction(() => document.querySelector('#source').textContent.includes('latin1.bvh'));
+  assert.equal(await page.$('#error'), null);
+  assert.match(await page.textContent('#clip .summary'), /rootHanche_é/);
+  assert.match(await page.textContent('#clip .warnings'), new RegExp(`^line ${line}: not UTF-8: read as Latin-1`));
+  await screenshot(page, 'latin1');
+
+  await dropFile(page, 'model.bin', Buffer.from([0x4d, 0x4f, 0x54, 0x49, 0x46, 0, 0, 1, 2, 3]));
+  await page.waitForSelector('#error');
+  assert.equal(await page.textContent('#error'), 'file model.bin: line 1: not a BVH file (binary data: byte 0x00 at offset 5)');
+  assert.match(await page.textContent('#source'), /latin1\.bvh/, 'the Latin-1 clip is still the loaded one');
+  assert.deepEqual(page.errors, []);
 });
 
 test('a ?clip= link to a host without CORS explains the failure', async () => {

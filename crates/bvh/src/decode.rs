@@ -2,30 +2,43 @@
 //! system's 8-bit code page, and a file picked by mistake may be anything.
 
 use super::{Bvh, ParseError, Warning, read};
+use std::borrow::Cow;
 
 /// How far into a file [`sniff`] looks: a BVH header is ASCII from the start.
 pub const SNIFF_BYTES: usize = 1024;
 
-/// Reads a BVH file from its bytes: UTF-8 (with or without a byte order mark), UTF-16 with a
+/// Reads a BVH file from its bytes, as [`decode`] takes them; its warning comes first.
+pub fn read_bytes(bytes: &[u8]) -> Result<Bvh, ParseError> {
+    let decoded = decode(bytes)?;
+    let mut bvh = read(&decoded.text)?;
+    bvh.warnings.splice(0..0, decoded.warning);
+    Ok(bvh)
+}
+
+/// A file's text, and why it may not be exactly what the file says.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decoded<'a> {
+    pub text: Cow<'a, str>,
+    pub warning: Option<Warning>,
+}
+
+/// A BVH file's text from its bytes: UTF-8 (with or without a byte order mark), UTF-16 with a
 /// byte order mark, or text in an 8-bit code page, read as Latin-1 with a warning naming the first
 /// line that is not UTF-8. Binary data is refused on line 1.
-pub fn read_bytes(bytes: &[u8]) -> Result<Bvh, ParseError> {
+pub fn decode(bytes: &[u8]) -> Result<Decoded<'_>, ParseError> {
     if let Some(text) = utf16(bytes) {
-        return read(&text);
+        return Ok(Decoded { text: Cow::Owned(text), warning: None });
     }
     sniff(bytes)?;
     let error = match std::str::from_utf8(bytes) {
-        Ok(text) => return read(text),
+        Ok(text) => return Ok(Decoded { text: Cow::Borrowed(text), warning: None }),
         Err(error) => error,
     };
-    let first = line_of(bytes, error.valid_up_to());
-    let text = latin1(bytes);
-    let mut bvh = read(&text)?;
+    let line = line_of(bytes, error.valid_up_to());
     let lines = bytes.split(|&b| b == b'\n').filter(|line| std::str::from_utf8(line).is_err()).count();
     let more = if lines > 1 { format!(" (and {} more lines)", lines - 1) } else { String::new() };
     let message = format!("not UTF-8: read as Latin-1, so names may show the wrong letters{more}");
-    bvh.warnings.insert(0, Warning { line: first, message });
-    Ok(bvh)
+    Ok(Decoded { text: Cow::Owned(latin1(bytes)), warning: Some(Warning { line, message }) })
 }
 
 fn line_of(bytes: &[u8], offset: usize) -> usize {
@@ -91,6 +104,19 @@ mod tests {
         assert_eq!(bvh.warnings.len(), 1);
         assert_eq!(bvh.warnings[0].line, 6);
         assert!(bvh.warnings[0].message.starts_with("not UTF-8"), "{}", bvh.warnings[0].message);
+    }
+
+    #[test]
+    fn decoding_gives_the_text_that_reads_as_the_bytes_do() {
+        // The app decodes once and sends the text on to its engine worker, which reads it again.
+        let bytes = with_joint_name(b"Cuisse_\xe9paule");
+        let decoded = decode(&bytes).unwrap();
+        assert!(decoded.text.contains("JOINT Cuisse_épaule\n"));
+        assert_eq!(decoded.warning.as_ref().map(|w| w.line), Some(6));
+        let mut bvh = read(&decoded.text).unwrap();
+        bvh.warnings.insert(0, decoded.warning.unwrap());
+        assert_eq!(bvh, read_bytes(&bytes).unwrap());
+        assert!(matches!(decode(HEADER.as_bytes()).unwrap().text, Cow::Borrowed(_)), "UTF-8 is not copied");
     }
 
     #[test]

@@ -9,7 +9,7 @@ mod error;
 mod read;
 mod write;
 
-pub use decode::{SNIFF_BYTES, read_bytes, sniff};
+pub use decode::{Decoded, SNIFF_BYTES, decode, read_bytes, sniff};
 pub use error::{ParseError, Warning};
 pub use read::read;
 pub use write::write;
