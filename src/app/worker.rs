@@ -171,5 +171,6 @@ fn handle(state: &Shared, id: Id, request: Request) {
             }
             Err(message) => fail(id, format!("{name}: {message}")),
         },
+        Request::Crash => panic!("the engine was asked to crash (request {id})"),
     }
 }

@@ -13,8 +13,9 @@ pub mod waiting;
 use serde::{Deserialize, Serialize};
 use std::fmt::Display;
 
-/// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`).
-pub const VERSION: u32 = 2;
+/// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`;
+/// 3: `Crash`).
+pub const VERSION: u32 = 3;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -70,6 +71,9 @@ pub enum Request {
         seed: u64,
         gan: Option<(String, f64)>,
     },
+    /// Panic, as a bug would: the browser tests' way to check that the page restarts the worker
+    /// with the clip and the model kept. The page itself never sends it.
+    Crash,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -289,6 +293,7 @@ mod tests {
             Request::LoadModel { bytes: vec![0, 1, 255], name: "a.motif-model".into(), bvh: "HIERARCHY".into() },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(("MOTION".into(), 3.5)) },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: None },
+            Request::Crash,
         ];
         for (id, request) in (1..).zip(requests) {
             let message = ToWorker::new(id, request);

@@ -1,5 +1,5 @@
 // The page and its engine worker: an answer the page no longer waits for is dropped, a crashed
-// worker is restarted with the clip and the model kept, a model file for another skeleton and a
+// worker (an uncaught error, or a Rust panic) is restarted with the clip and the model kept, a model file for another skeleton and a
 // message the worker cannot read are sentences on the page; and boot.js says what a browser lacks.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -10,6 +10,7 @@ import {
 } from './common.mjs';
 
 const DEMO = readFileSync(join(ROOT, 'www/demo.bvh'), 'utf8');
+const PROTOCOL_VERSION = Number(readFileSync(join(ROOT, 'src/protocol/mod.rs'), 'utf8').match(/pub const VERSION: u32 = (\d+);/)[1]);
 const skip = !haveShared && `../shared/bvh/${CLIP} absent: skipped`;
 
 let srv, browser;
@@ -62,8 +63,26 @@ test('a crashed engine restarts with the clip and model kept; wrong models and m
   await generate(page, 9); // from the model the page gave back to the new worker
   await screenshot(page, 'engine-restarted');
 
+  // A Rust panic (the test-only `crash` request): the panic hook's message reaches the page, and
+  // the engine is restarted again with the same model bytes.
+  const restartedAgain = page.waitForEvent('worker');
+  const crash = { version: PROTOCOL_VERSION, id: 1_000_000, request: { kind: 'crash' } };
+  await worker.evaluate((data) => self.dispatchEvent(new MessageEvent('message', { data })), crash);
+  await page.waitForFunction(() => document.querySelector('#error')?.textContent.includes('asked to crash'));
+  assert.match(await page.textContent('#error'), new RegExp('^The engine stopped \\(panicked at [\\s\\S]*the engine was asked to crash '
+    + '\\(request 1000000\\)\\) and was restarted: the clip and the trained model are kept\\.'));
+  const third = await restartedAgain;
+  await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
+  assert.match(await page.textContent('#source'), new RegExp(CLIP));
+  assert.equal(await state(page), 'trained');
+  await generate(page, 10);
+  const [again] = await Promise.all([page.waitForEvent('download'), page.click('#save-model')]);
+  const kept = join(ROOT, 'test-artifacts', 'engine-test-kept.motif-model');
+  await again.saveAs(kept);
+  assert.ok(readFileSync(kept).equals(readFileSync(model)), 'the model bytes survived two restarts');
+
   // A message the worker cannot read is answered, and the page says so.
-  await worker.evaluate(() => self.dispatchEvent(new MessageEvent('message', { data: { kind: 'train' } })));
+  await third.evaluate(() => self.dispatchEvent(new MessageEvent('message', { data: { kind: 'train' } })));
   await page.waitForFunction(() => document.querySelector('#error')?.textContent.includes('without a version and id'));
 
   await load(page, 'other-skeleton.bvh', DEMO);
