@@ -9,6 +9,7 @@ use super::{compare, dom, train};
 use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, js};
 use motif_bvh as bvh;
 use motif_motion::Motion;
+use motif_motion::length::{Length, Unit};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -88,6 +89,17 @@ fn clip(text: &str) -> Result<Motion, String> {
     super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh).without_reference_pose())
 }
 
+/// The clip of a `Compare`, where every method can make `frames` frames of it (the CLI's range)
+/// and the GAN's result, if any, stands on its skeleton: the metrics compare joint by joint.
+fn comparable(original: Motion, frames: usize, gan: Option<&(Motion, f64)>) -> Result<Motion, String> {
+    let length = Length { unit: Unit::Frames, value: frames as f64 };
+    length.frames(original.frames(), original.frame_time)?;
+    match gan.is_some_and(|(result, _)| result.skeleton != original.skeleton) {
+        true => Err("the GAN's result stands on another skeleton than the clip".into()),
+        false => Ok(original),
+    }
+}
+
 fn found(state: &Shared) -> Option<Compute> {
     match &state.borrow().device {
         Device::Found(compute) => Some(compute.clone()),
@@ -159,7 +171,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
                 Ok(gan) => gan,
                 Err(error) => return fail(id, format!("the GAN's result: {error}")),
             };
-            match clip(&bvh) {
+            match clip(&bvh).and_then(|original| comparable(original, frames, gan.as_ref())) {
                 Ok(original) => answer(id, Reply::Compared { frames, rows: compare::run(&original, frames, seed, gan) }),
                 Err(error) => fail(id, error),
             }

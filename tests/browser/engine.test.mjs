@@ -93,6 +93,37 @@ test('a crashed engine restarts with the clip and model kept; wrong models and m
   await screenshot(page, 'engine-wrong-skeleton');
 });
 
+test('a Compare the engine cannot make is answered with a sentence, and the engine goes on', async () => {
+  const page = await openPage(browser, srv.app + '/');
+  await page.waitForFunction(() => !document.querySelector('#train').disabled); // the worker found its device
+  const [worker] = page.workers();
+  // Requests a page never sends (it bounds the length and drops a result with the clip): the
+  // answers go to ids the page does not wait for, so they are read where the worker posts them.
+  const other = 'HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Yrotation Xrotation\n  End Site\n  {\n'
+    + '    OFFSET 0 1 0\n  }\n}\nMOTION\nFrames: 1\nFrame Time: 0.04\n0 0 0\n';
+  const requests = [
+    { kind: 'compare', bvh: DEMO, frames: 0, seed: '1', gan: null },
+    { kind: 'compare', bvh: DEMO, frames: 100_000_000, seed: '1', gan: null },
+    { kind: 'compare', bvh: DEMO, frames: 900, seed: '1', gan: [other, 3.5] },
+  ];
+  const answers = await worker.evaluate(async ([version, requests]) => {
+    const posted = [];
+    const post = self.postMessage.bind(self);
+    self.postMessage = (message) => { posted.push(message); post(message); };
+    requests.forEach((request, n) => self.dispatchEvent(new MessageEvent('message', { data: { version, id: 2_000_000 + n, request } })));
+    while (posted.filter((m) => m.id >= 2_000_000).length < requests.length) await new Promise((r) => setTimeout(r, 50));
+    return posted.filter((m) => m.id >= 2_000_000).sort((a, b) => a.id - b.id).map((m) => m.reply);
+  }, [PROTOCOL_VERSION, requests]);
+  assert.deepEqual(answers, [
+    { kind: 'failed', message: "0 frames is outside 0.25×–8× of the input's 900 (225–7200 frames)" },
+    { kind: 'failed', message: "100000000 frames is outside 0.25×–8× of the input's 900 (225–7200 frames)" },
+    { kind: 'failed', message: "the GAN's result stands on another skeleton than the clip" },
+  ]);
+  await page.waitForTimeout(500);
+  assert.equal(await page.$('#error'), null, 'the engine did not stop');
+  assert.deepEqual(page.errors, []);
+});
+
 /** The page as a browser lacking something sees it: `prepare` takes that away first. */
 async function bootError(prepare) {
   const context = await browser.newContext();
