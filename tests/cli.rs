@@ -377,6 +377,20 @@ fn a_device_without_end_is_refused_at_once() {
 }
 
 #[test]
+fn a_model_for_another_skeleton_is_refused_in_one_line() {
+    let clip = swinging_file("model-clip.bvh", 40);
+    let (model, out) = (scratch("swinging.motif-model"), scratch("model-out.bvh"));
+    let (model, out) = (model.to_str().unwrap(), out.to_str().unwrap());
+    let trained = motif(&["resize", &clip, "--ratio", "2", "--preset", "tiny", "--save-model", model, "-o", out]);
+    assert!(trained.status.success(), "{}", String::from_utf8_lossy(&trained.stderr));
+    let renamed = scratch("renamed.bvh");
+    std::fs::write(&renamed, swinging(40).replace("LeftFoot", "RightFoot")).unwrap();
+    let run = motif(&["resize", renamed.to_str().unwrap(), "--ratio", "2", "--model", model, "-o", out]);
+    assert!(!run.status.success());
+    assert_eq!(String::from_utf8(run.stderr).unwrap(), format!("{model}: the model was trained on another skeleton\n"));
+}
+
+#[test]
 fn a_bvh_file_given_as_a_model_is_refused_in_one_line() {
     let path = scratch("not-a-model-in.bvh");
     std::fs::write(&path, swinging(40)).unwrap();
