@@ -214,6 +214,14 @@ fn compare_refuses_zero_frames() {
 }
 
 #[test]
+fn negative_or_fractional_frames_are_named_as_not_whole() {
+    for frames in ["-5", "2.5"] {
+        let line = refusal(&["compare", "{}", "--frames", frames, "--no-gan"]);
+        assert!(line.ends_with(&format!("'--frames <FRAMES>': {frames} is not a whole number of frames")), "{line}");
+    }
+}
+
+#[test]
 fn compare_refuses_negative_seconds() {
     assert_eq!(refusal(&["compare", "{}", "--seconds", "-1", "--no-gan"]), "motif: --seconds: -1 is negative");
 }
@@ -290,6 +298,15 @@ fn what_cannot_fit_webgpus_default_limits_is_refused_before_training() {
     let fits: f64 = line.rsplit("at most ").next().and_then(|tail| tail.split(' ').next()?.parse().ok()).unwrap();
     assert!(line.ends_with(&format!("at most {fits} frames ({:.2}× the clip) fit", fits / 33_000.0)), "{line}");
     assert!((262_000.0..264_000.0).contains(&fits), "{line}");
+}
+
+#[test]
+fn filmstrip_refuses_a_negative_or_infinite_step_by_its_value() {
+    let svg = scratch("refused-strip.svg");
+    for every in ["-1", "inf", "NaN", "0.001"] {
+        let line = refusal(&["filmstrip", "{}", "-o", svg.to_str().unwrap(), "--every", every]);
+        assert_eq!(line, format!("motif: --every: {} is not a number of seconds from 0.01 up", every.parse::<f64>().unwrap()));
+    }
 }
 
 #[test]

@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Seconds between two figures of a row.
-    #[arg(long, default_value_t = 0.25)]
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
     pub every: f64,
 }
 
@@ -25,7 +25,7 @@ const LABEL: f64 = 150.0;
 
 pub fn run(args: Args) -> Result<(), Failure> {
     if !(args.every.is_finite() && args.every >= 0.01) {
-        return Err(Failure("motif: --every: needs a number of seconds ≥ 0.01".into()));
+        return Err(Failure::flag("every", format!("{} is not a number of seconds from 0.01 up", args.every)));
     }
     let mut rows = Vec::with_capacity(args.clips.len());
     for path in &args.clips {

@@ -118,7 +118,7 @@ pub fn read_bvh(path: &std::path::Path) -> Result<motif_bvh::Bvh, Failure> {
 #[group(required = true, multiple = false)]
 pub struct Length {
     /// Target length in frames (at the input's frame rate).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = whole_frames)]
     pub frames: Option<usize>,
     /// Target length in seconds (from the first frame to the last).
     #[arg(long, allow_negative_numbers = true)]
@@ -126,6 +126,10 @@ pub struct Length {
     /// Target length as a multiple of the input's (0.25 to 8).
     #[arg(long, allow_negative_numbers = true)]
     pub ratio: Option<f64>,
+}
+
+fn whole_frames(text: &str) -> Result<usize, String> {
+    text.parse().map_err(|_| format!("{text} is not a whole number of frames"))
 }
 
 impl Length {
