@@ -214,6 +214,14 @@ fn compare_refuses_zero_frames() {
 }
 
 #[test]
+fn negative_or_fractional_frames_are_named_as_not_whole() {
+    for frames in ["-5", "2.5"] {
+        let line = refusal(&["compare", "{}", "--frames", frames, "--no-gan"]);
+        assert!(line.ends_with(&format!("'--frames <FRAMES>': {frames} is not a whole number of frames")), "{line}");
+    }
+}
+
+#[test]
 fn compare_refuses_negative_seconds() {
     assert_eq!(refusal(&["compare", "{}", "--seconds", "-1", "--no-gan"]), "motif: --seconds: -1 is negative");
 }
@@ -256,6 +264,49 @@ fn resize_refuses_a_structure_level_past_the_finest() {
     let line =
         refusal(&["resize", "{}", "--ratio", "2", "--preset", "tiny", "--keep-structure", "99", "-o", out.to_str().unwrap()]);
     assert!(line.starts_with("motif: --keep-structure: 99 is past the pyramid's finest level"), "{line}");
+}
+
+#[test]
+fn what_cannot_fit_webgpus_default_limits_is_refused_before_training() {
+    // 33 000 frames at 30 fps train within 128 MiB per buffer (balanced: 128 channels wide at
+    // most), but 8× of them, with an expansion's margins, does not.
+    let clip = swinging_file("eighteen-minutes.bvh", 33_000);
+    let out = scratch("too-long.bvh");
+    // Without a runtime directory the Vulkan loader's Wayland probe prints its own complaint.
+    let runtime = scratch("runtime");
+    std::fs::create_dir_all(&runtime).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_motif"))
+        .args(["resize", &clip, "--ratio", "8", "--device", "webgpu", "-o", out.to_str().unwrap()])
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(run.stderr).unwrap();
+    if stderr.starts_with("no wgpu device") {
+        // scripts/setup-test.sh installs lavapipe, so under CI this fails.
+        return motif_testdata::absent(&format!("a wgpu device ({})", stderr.trim_end()));
+    }
+    assert!(!run.status.success() && !out.exists(), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
+    // 8 × 33 000 frames and 40 at each end (the coarsest level's receptive field), 4 bytes each.
+    let line = stderr.trim_end();
+    assert!(
+        line.starts_with("motif: a result of 264000 frames needs a 128.9 MiB buffer (264080 frames × 128 channels"),
+        "{line}"
+    );
+    assert!(line.contains("past this GPU's 128.0 MiB limit on one storage buffer (WebGPU's default is 128 MiB)"), "{line}");
+    // What fits: the most frames whose run stays within the limit, under 8×.
+    let fits: f64 = line.rsplit("at most ").next().and_then(|tail| tail.split(' ').next()?.parse().ok()).unwrap();
+    assert!(line.ends_with(&format!("at most {fits} frames ({:.2}× the clip) fit", fits / 33_000.0)), "{line}");
+    assert!((262_000.0..264_000.0).contains(&fits), "{line}");
+}
+
+#[test]
+fn filmstrip_refuses_a_negative_or_infinite_step_by_its_value() {
+    let svg = scratch("refused-strip.svg");
+    for every in ["-1", "inf", "NaN", "0.001"] {
+        let line = refusal(&["filmstrip", "{}", "-o", svg.to_str().unwrap(), "--every", every]);
+        assert_eq!(line, format!("motif: --every: {} is not a number of seconds from 0.01 up", every.parse::<f64>().unwrap()));
+    }
 }
 
 #[test]
@@ -340,6 +391,20 @@ fn a_device_without_end_is_refused_at_once() {
     let out = motif(&["inspect", "/dev/zero"]);
     assert!(!out.status.success());
     assert!(String::from_utf8(out.stderr).unwrap().starts_with("/dev/zero:1: not a BVH file (binary data"));
+}
+
+#[test]
+fn a_model_for_another_skeleton_is_refused_in_one_line() {
+    let clip = swinging_file("model-clip.bvh", 40);
+    let (model, out) = (scratch("swinging.motif-model"), scratch("model-out.bvh"));
+    let (model, out) = (model.to_str().unwrap(), out.to_str().unwrap());
+    let trained = motif(&["resize", &clip, "--ratio", "2", "--preset", "tiny", "--save-model", model, "-o", out]);
+    assert!(trained.status.success(), "{}", String::from_utf8_lossy(&trained.stderr));
+    let renamed = scratch("renamed.bvh");
+    std::fs::write(&renamed, swinging(40).replace("LeftFoot", "RightFoot")).unwrap();
+    let run = motif(&["resize", renamed.to_str().unwrap(), "--ratio", "2", "--model", model, "-o", out]);
+    assert!(!run.status.success());
+    assert_eq!(String::from_utf8(run.stderr).unwrap(), format!("{model}: the model was trained on another skeleton\n"));
 }
 
 #[test]

@@ -10,6 +10,7 @@ use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, Variation, js};
 use crate::variations;
 use motif_bvh as bvh;
 use motif_motion::Motion;
+use motif_motion::length::{Length, Unit};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -87,6 +88,13 @@ fn fail(id: Id, message: String) {
 /// The clip a request names, as the engines take it: without a T-pose reference frame.
 fn clip(text: &str) -> Result<Motion, String> {
     super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh).without_reference_pose())
+}
+
+/// The clip of a `Compare`, where every method can make `frames` frames of it (the CLI's range).
+fn comparable(original: Motion, frames: usize) -> Result<Motion, String> {
+    let length = Length { unit: Unit::Frames, value: frames as f64 };
+    length.frames(original.frames(), original.frame_time)?;
+    Ok(original)
 }
 
 fn found(state: &Shared) -> Option<Compute> {
@@ -176,7 +184,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
         }
         Request::Compare { bvh, frames, seed, gan } => {
             let gan = gan.map(|row| held(state, row.model).map(|model| (model, row.structure))).transpose();
-            let (original, gan) = match (clip(&bvh), gan) {
+            let (original, gan) = match (clip(&bvh).and_then(|original| comparable(original, frames)), gan) {
                 (Ok(original), Ok(gan)) => (original, gan),
                 (Err(error), _) => return fail(id, error),
                 (_, Err(error)) => return fail(id, format!("the GAN's row: {error}")),
@@ -220,5 +228,6 @@ fn handle(state: &Shared, id: Id, request: Request) {
             }
             Err(message) => fail(id, format!("{name}: {message}")),
         },
+        Request::Crash => panic!("the engine was asked to crash (request {id})"),
     }
 }

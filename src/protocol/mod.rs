@@ -14,8 +14,8 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Display;
 
 /// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`;
-/// 3: `Variations`, and Compare's GAN row generated in the engine from the model).
-pub const VERSION: u32 = 3;
+/// 3: `Variations`, and Compare's GAN row generated in the engine from the model; 4: `Crash`).
+pub const VERSION: u32 = 4;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -83,6 +83,9 @@ pub enum Request {
         count: usize,
         structure: usize,
     },
+    /// Panic, as a bug would: the browser tests' way to check that the page restarts the worker
+    /// with the clip and the model kept. The page itself never sends it.
+    Crash,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -327,6 +330,7 @@ mod tests {
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(GanRow { model: 2, structure: 1 }) },
             Request::Variations { model: 2, bvh: "HIERARCHY".into(), frames: 9, seed: u64::MAX, count: 9, structure: 0 },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: None },
+            Request::Crash,
         ];
         for (id, request) in (1..).zip(requests) {
             let message = ToWorker::new(id, request);

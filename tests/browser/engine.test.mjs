@@ -1,5 +1,5 @@
 // The page and its engine worker: an answer the page no longer waits for is dropped, a crashed
-// worker is restarted with the clip and the model kept, a model file for another skeleton and a
+// worker (an uncaught error, or a Rust panic) is restarted with the clip and the model kept, a model file for another skeleton and a
 // message the worker cannot read are sentences on the page; and boot.js says what a browser lacks.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -10,6 +10,7 @@ import {
 } from './common.mjs';
 
 const DEMO = readFileSync(join(ROOT, 'www/demo.bvh'), 'utf8');
+const PROTOCOL_VERSION = Number(readFileSync(join(ROOT, 'src/protocol/mod.rs'), 'utf8').match(/pub const VERSION: u32 = (\d+);/)[1]);
 const skip = !haveShared && `../shared/bvh/${CLIP} absent: skipped`;
 
 let srv, browser;
@@ -62,8 +63,26 @@ test('a crashed engine restarts with the clip and model kept; wrong models and m
   await generate(page, 9); // from the model the page gave back to the new worker
   await screenshot(page, 'engine-restarted');
 
+  // A Rust panic (the test-only `crash` request): the panic hook's message reaches the page, and
+  // the engine is restarted again with the same model bytes.
+  const restartedAgain = page.waitForEvent('worker');
+  const crash = { version: PROTOCOL_VERSION, id: 1_000_000, request: { kind: 'crash' } };
+  await worker.evaluate((data) => self.dispatchEvent(new MessageEvent('message', { data })), crash);
+  await page.waitForFunction(() => document.querySelector('#error')?.textContent.includes('asked to crash'));
+  assert.match(await page.textContent('#error'), new RegExp('^The engine stopped \\(panicked at [\\s\\S]*the engine was asked to crash '
+    + '\\(request 1000000\\)\\) and was restarted: the clip and the trained model are kept\\.'));
+  const third = await restartedAgain;
+  await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
+  assert.match(await page.textContent('#source'), new RegExp(CLIP));
+  assert.equal(await state(page), 'trained');
+  await generate(page, 10);
+  const [again] = await Promise.all([page.waitForEvent('download'), page.click('#save-model')]);
+  const kept = join(ROOT, 'test-artifacts', 'engine-test-kept.motif-model');
+  await again.saveAs(kept);
+  assert.ok(readFileSync(kept).equals(readFileSync(model)), 'the model bytes survived two restarts');
+
   // A message the worker cannot read is answered, and the page says so.
-  await worker.evaluate(() => self.dispatchEvent(new MessageEvent('message', { data: { kind: 'train' } })));
+  await third.evaluate(() => self.dispatchEvent(new MessageEvent('message', { data: { kind: 'train' } })));
   await page.waitForFunction(() => document.querySelector('#error')?.textContent.includes('without a version and id'));
 
   await load(page, 'other-skeleton.bvh', DEMO);
@@ -72,6 +91,35 @@ test('a crashed engine restarts with the clip and model kept; wrong models and m
   assert.match(await page.textContent('#error'), /^engine-test\.motif-model: the model was trained on another skeleton$/);
   assert.equal(await state(page), 'idle');
   await screenshot(page, 'engine-wrong-skeleton');
+});
+
+test('a Compare the engine cannot make is answered with a sentence, and the engine goes on', async () => {
+  const page = await openPage(browser, srv.app + '/');
+  await page.waitForFunction(() => !document.querySelector('#train').disabled); // the worker found its device
+  const [worker] = page.workers();
+  // Requests a page never sends (it bounds the length and names only a model the engine holds): the
+  // answers go to ids the page does not wait for, so they are read where the worker posts them.
+  const requests = [
+    { kind: 'compare', bvh: DEMO, frames: 0, seed: '1', gan: null },
+    { kind: 'compare', bvh: DEMO, frames: 100_000_000, seed: '1', gan: null },
+    { kind: 'compare', bvh: DEMO, frames: 900, seed: '1', gan: { model: 999, structure: 0 } },
+  ];
+  const answers = await worker.evaluate(async ([version, requests]) => {
+    const posted = [];
+    const post = self.postMessage.bind(self);
+    self.postMessage = (message) => { posted.push(message); post(message); };
+    requests.forEach((request, n) => self.dispatchEvent(new MessageEvent('message', { data: { version, id: 2_000_000 + n, request } })));
+    while (posted.filter((m) => m.id >= 2_000_000).length < requests.length) await new Promise((r) => setTimeout(r, 50));
+    return posted.filter((m) => m.id >= 2_000_000).sort((a, b) => a.id - b.id).map((m) => m.reply);
+  }, [PROTOCOL_VERSION, requests]);
+  assert.deepEqual(answers, [
+    { kind: 'failed', message: "0 frames is outside 0.25×–8× of the input's 900 (225–7200 frames)" },
+    { kind: 'failed', message: "100000000 frames is outside 0.25×–8× of the input's 900 (225–7200 frames)" },
+    { kind: 'failed', message: "the GAN's row: the engine no longer holds that model: train or load it again" },
+  ]);
+  await page.waitForTimeout(500);
+  assert.equal(await page.$('#error'), null, 'the engine did not stop');
+  assert.deepEqual(page.errors, []);
 });
 
 /** The page as a browser lacking something sees it: `prepare` takes that away first. */
