@@ -141,7 +141,7 @@ impl Clip {
             values: self.bvh.values[selection.start * n..selection.end * n].to_vec(),
             warnings: Vec::new(),
         };
-        let mut clip = Clip::parse(self.source.clone(), bvh::write(&bvh))?;
+        let mut clip = Clip::parse(self.source.clone(), bvh::write(&bvh).as_bytes())?;
         if self.feet != self.found_feet {
             clip.feet = self.feet.clone();
         }
