@@ -11,6 +11,7 @@ pub mod features;
 mod fk;
 pub mod ik;
 pub mod length;
+pub mod locks;
 #[cfg(test)]
 mod real_files;
 mod reference_pose;
