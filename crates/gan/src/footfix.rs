@@ -3,6 +3,7 @@
 //! legs), blending in and out with a smoothstep over a few frames. Runs on the host in milliseconds.
 
 use glam::{Quat, Vec3};
+use motif_motion::locks::smoothstep;
 use motif_motion::{Motion, ik};
 
 /// Frames over which a plant blends in before and out after a contact run.
@@ -137,11 +138,6 @@ fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<(V
         }
     }
     out
-}
-
-pub(crate) fn smoothstep(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
 }
 
 /// New local rotations of hip and knee that put the ankle at `target` (as near as the leg's

@@ -6,6 +6,7 @@ use super::pyramid;
 use super::rng::{Draws, Rng};
 use super::train::{Upsampler, residual, scaled};
 use burn::prelude::*;
+use motif_motion::locks::{Pin, pinned_frames};
 
 impl Gan {
     /// `frames × channels` features (un-normalised) for an output of `frames` frames.
@@ -30,6 +31,21 @@ impl Gan {
         seed: u64,
         keep_structure: usize,
     ) -> Result<Vec<f32>, String> {
+        self.generate_pinned_features(device, frames, seed, keep_structure, &[]).await
+    }
+
+    /// [`Gan::generate_features`] with the original's frames pinned where `pins` say (working-rate
+    /// frames of the output): at every level the pinned frames of that level's output are replaced
+    /// by the original's, so the finer levels inpaint around them, as GANimator's key-frame
+    /// editing fixes parts of the coarse input.
+    pub async fn generate_pinned_features(
+        &self,
+        device: &Device,
+        frames: usize,
+        seed: u64,
+        keep_structure: usize,
+        pins: &[Pin],
+    ) -> Result<Vec<f32>, String> {
         if frames < 2 {
             return Err(format!("cannot generate {frames} frames (at least 2)"));
         }
@@ -39,13 +55,14 @@ impl Gan {
         let targets = pyramid::target_lengths(&self.lengths, run);
         let mut rng = Rng::new(seed);
         let noise = scaled(&rng.noise_map(self.channels, targets[start]), self.amplitudes[start]);
-        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await?;
+        let pins: Vec<Pin> = pins.iter().map(|p| p.shifted(margin as f64)).collect();
+        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng), &pins).await?;
         Ok(out[margin * self.channels..(margin + frames) * self.channels].to_vec())
     }
 
     /// The pyramid's reconstruction of the original from the fixed noise map z*.
     pub async fn reconstruct_features(&self, device: &Device) -> Result<Vec<f32>, String> {
-        self.synthesise(device, &self.lengths, 0, &self.z_star, None).await
+        self.synthesise(device, &self.lengths, 0, &self.z_star, None, &[]).await
     }
 
     /// `noise` is the first level's input; `fine` draws the noise of the levels above `start`;
@@ -57,6 +74,7 @@ impl Gan {
         start: usize,
         noise: &[f32],
         mut fine: Option<&mut Rng>,
+        pins: &[Pin],
     ) -> Result<Vec<f32>, String> {
         let trained = self.generators.len();
         let c = self.channels;
@@ -69,6 +87,7 @@ impl Gan {
             let prev = pyramid::resample(&coarse, c, self.lengths[start - 1], targets[start]);
             residual(&self.generator(start, device), noise, Some(upload(&prev, c, targets[start], device)))
         };
+        x = self.pin(x, pins, frames, device);
         for level in start + 1..trained {
             let prev = Upsampler::new(targets[level - 1], targets[level], device).apply(x);
             let noise = match fine.as_deref_mut() {
@@ -77,14 +96,52 @@ impl Gan {
                 }
                 None => Tensor::zeros(prev.dims(), device),
             };
-            x = residual(&self.generator(level, device), noise, Some(prev));
+            x = self.pin(residual(&self.generator(level, device), noise, Some(prev)), pins, frames, device);
         }
         let mut out = read_async(x).await?;
         let reached = targets[trained - 1];
         if reached != frames {
             out = pyramid::resample(&out, c, reached, frames);
+            for (t, source) in pinned_frames(pins, frames, frames) {
+                for (channel, value) in self.original_at(source).into_iter().enumerate() {
+                    out[channel * frames + t] = value;
+                }
+            }
         }
         Ok(self.norm.invert(&pyramid::to_frame_major(&out, frames, c)))
+    }
+}
+
+impl Gan {
+    /// `x` (one level's output standing for `finest` output frames) with its pinned frames
+    /// replaced by the original's.
+    fn pin(&self, x: Tensor<3>, pins: &[Pin], finest: usize, device: &Device) -> Tensor<3> {
+        let [_, c, level] = x.dims();
+        let pinned = pinned_frames(pins, finest, level);
+        if pinned.is_empty() {
+            return x;
+        }
+        let mut keep = vec![1.0f32; level];
+        let mut values = vec![0.0f32; c * level];
+        for &(t, source) in &pinned {
+            keep[t] = 0.0;
+            for (channel, value) in self.original_at(source).into_iter().enumerate() {
+                values[channel * level + t] = value;
+            }
+        }
+        let keep = Tensor::<3>::from_data(TensorData::new(keep, [1, 1, level]), device);
+        x * keep + upload(&values, c, level, device)
+    }
+
+    /// The normalised original at fractional finest frame `t`, linearly interpolated (as the
+    /// pyramid's levels are made), one value per channel.
+    fn original_at(&self, t: f64) -> Vec<f32> {
+        let frames = self.frames();
+        let t = t.clamp(0.0, (frames - 1) as f64);
+        let i = (t.floor() as usize).min(frames - 1);
+        let j = (i + 1).min(frames - 1);
+        let w = (t - i as f64) as f32;
+        self.original.chunks_exact(frames).map(|row| row[i] * (1.0 - w) + row[j] * w).collect()
     }
 }
 

@@ -13,6 +13,7 @@ use glam::{Quat, Vec3};
 use motif_bvh::{Channel, Joint};
 use motif_motion::contacts::{floor_heights, standing};
 use motif_motion::features::{FeatureOptions, Features};
+use motif_motion::locks::{self, Constraints, Pin};
 use motif_motion::rotation::quat_to_6d;
 use motif_motion::{Motion, Skeleton};
 
@@ -177,6 +178,41 @@ impl Default for GenerateOptions {
 impl Model {
     /// A new motion of exactly `frames` frames at the input's frame rate, on the input skeleton.
     pub async fn generate_async(&self, device: &Device, frames: usize, options: &GenerateOptions) -> Result<Motion, String> {
+        self.generate_pinned(device, frames, options, &[]).await
+    }
+
+    /// [`Model::generate_async`] that keeps `constraints`: each locked range of `original` (the
+    /// clip at the input's rate the model was trained on) appears verbatim where it is placed, the
+    /// generation conditioned on it at every level; with a loop the last frame flows into the
+    /// first. The post-processing runs before the locks are copied in, so it moves no locked frame.
+    pub async fn generate_constrained_async(
+        &self,
+        device: &Device,
+        frames: usize,
+        options: &GenerateOptions,
+        original: &Motion,
+        constraints: &Constraints,
+    ) -> Result<Motion, String> {
+        self.check_skeleton(&original.skeleton)?;
+        let placements = constraints.place(original.frames(), frames)?;
+        let scale = self.input_frame_time / self.features.template.frame_time;
+        let pins: Vec<Pin> = placements.iter().map(|p| p.pin(scale)).collect();
+        let mut out = self.generate_pinned(device, frames, options, &pins).await?;
+        locks::apply(&mut out, original, &placements);
+        if let Some(mode) = constraints.looping {
+            let locked: Vec<_> = placements.iter().map(|p| p.result()).collect();
+            locks::close_loop(&mut out, original, mode, &locked);
+        }
+        Ok(out)
+    }
+
+    async fn generate_pinned(
+        &self,
+        device: &Device,
+        frames: usize,
+        options: &GenerateOptions,
+        pins: &[Pin],
+    ) -> Result<Motion, String> {
         // Checked at the working rate, where the clip's last partial frame was dropped (2752 frames
         // at 120 fps train as 688 at 30, which stand for 2749): 8× of the user's clip may be up to
         // 8 working frames past 8× of the model's, and must not be refused for that.
@@ -192,7 +228,7 @@ impl Model {
         }
         let layout = &self.features.layout;
         let c = layout.channels;
-        let mut data = self.gan.generate_features(device, work, options.seed, options.keep_structure).await?;
+        let mut data = self.gan.generate_pinned_features(device, work, options.seed, options.keep_structure, pins).await?;
         if options.drift_control {
             let ground: Vec<usize> = (0..3).filter(|&a| a != layout.up).map(|a| layout.root + a).collect();
             let root = [ground[0], ground[1]];
@@ -239,6 +275,19 @@ impl Model {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn generate(&self, device: &Device, frames: usize, options: &GenerateOptions) -> Result<Motion, String> {
         pollster::block_on(self.generate_async(device, frames, options))
+    }
+
+    /// Blocking form of [`Model::generate_constrained_async`] (native only).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn generate_constrained(
+        &self,
+        device: &Device,
+        frames: usize,
+        options: &GenerateOptions,
+        original: &Motion,
+        constraints: &Constraints,
+    ) -> Result<Motion, String> {
+        pollster::block_on(self.generate_constrained_async(device, frames, options, original, constraints))
     }
 
     /// Refuses a clip on another skeleton than the one trained on: its poses would not decode, and
@@ -458,6 +507,52 @@ mod tests {
                     "{kind:?} {names:?}: the fix leaves {fixed} of {raw} heights/s"
                 );
             }
+        }
+    }
+
+    /// A shared clip as the CLI reads it.
+    fn shared(name: &str) -> Option<Motion> {
+        let text = motif_testdata::text(name)?;
+        Some(Motion::from_bvh(&motif_bvh::read(&text).unwrap()).without_reference_pose())
+    }
+
+    #[test]
+    fn locked_ranges_come_out_verbatim_and_loops_close_on_shared_clips() {
+        use motif_metrics::score_constraints;
+        use motif_motion::locks::{Lock, Loop};
+        let device = Device::flex();
+        for name in ["cmu_12_01_walk_pybvh.bvh", "rokoko_jesse_dance.bvh"] {
+            let Some(input) = shared(name) else { continue };
+            let prepared = Prepared::new(&input, FeatureOptions::default()).unwrap();
+            let mut trainer = Trainer::new(prepared.train_data(), Config::preset(Preset::Tiny), &device).unwrap();
+            while !trainer.is_done() {
+                pollster::block_on(trainer.step(50)).unwrap();
+            }
+            let model = prepared.into_model(trainer.finish().unwrap());
+            let frames = input.frames();
+            let third = frames / 3;
+            let cases = [
+                (2 * frames, vec![Lock { frames: 0..10, at: None }, Lock { frames: third..2 * third, at: None }], None),
+                (frames / 2, vec![Lock { frames: frames - 20..frames, at: None }], Some(Loop::Tile)),
+                (frames, vec![Lock { frames: 0..frames, at: None }], None),
+                (3 * frames / 2, vec![Lock { frames: third..third + 30, at: Some(5) }], Some(Loop::InPlace)),
+            ];
+            for (length, locks, looping) in cases {
+                let constraints = Constraints { locks, looping };
+                let options = GenerateOptions { seed: 7, ..GenerateOptions::default() };
+                let out = model.generate_constrained(&device, length, &options, &input, &constraints).unwrap();
+                // The BVH round trip, as a user gets the result.
+                let back = Motion::from_bvh(&motif_bvh::read(&motif_bvh::write(&out.to_bvh())).unwrap());
+                assert_eq!(back.frames(), length);
+                let placements = constraints.place(frames, length).unwrap();
+                let scores = score_constraints(&input, &back, &placements, looping.is_some());
+                assert!(scores.locked_error < 1e-4, "{name} {constraints:?}: locked frames off by {} rad", scores.locked_error);
+                let largest = scores.original_largest_change;
+                assert!(scores.pops().is_empty(), "{name} {constraints:?}: {:?} above {largest}", scores.pops());
+            }
+            let too_long = Constraints { locks: vec![Lock { frames: 0..frames, at: None }], looping: None };
+            let error = model.generate_constrained(&device, frames / 2, &GenerateOptions::default(), &input, &too_long);
+            assert!(error.unwrap_err().contains("is longer than the"));
         }
     }
 

@@ -8,10 +8,10 @@
 //! leads and a swing foot passing low does not), and the root's horizontal step is corrected by the weighted mean slip while the lowest
 //! foot is on its floor. In flight no foot is near the floor and nothing changes.
 
-use crate::footfix::smoothstep;
 use glam::Vec3;
 use motif_motion::Motion;
 use motif_motion::contacts::{PLANT_TOLERANCE, legs_of};
+use motif_motion::locks::smoothstep;
 
 /// How much higher than the lowest foot, in skeleton heights, a foot's weight falls by e.
 const SOFTNESS: f32 = 0.005;

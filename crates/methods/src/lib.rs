@@ -12,7 +12,7 @@ mod resample;
 mod seam;
 
 pub use drop::drop_frames;
-pub use matching::{MatchOptions, motion_matching};
+pub use matching::{MatchOptions, motion_matching, motion_matching_constrained};
 pub use resample::resample;
 pub use seam::{carve, seam_carve};
 

@@ -10,6 +10,7 @@ use motif_metrics::cost::{squared_distances, window_sums};
 use motif_metrics::ganimator_stride;
 use motif_motion::Motion;
 use motif_motion::features::{FeatureOptions, Features};
+use motif_motion::locks::{self, Constraints, Pin, pinned_frames};
 use motif_motion::rng::Rng;
 
 /// GenMM's defaults.
@@ -41,6 +42,32 @@ impl Default for MatchOptions {
 /// Motion matching on the clip's features at GANimator's working rate (about 30 fps, where an
 /// 11-frame patch spans a third of a second), brought back to the input's frame rate.
 pub fn motion_matching(motion: &Motion, frames: usize, seed: u64) -> Motion {
+    matched(motion, frames, seed, &[])
+}
+
+/// [`motion_matching`] that keeps `constraints`: the locked ranges are fixed patches of the
+/// synthesis at every level (GenMM-style: the patches around them match what fits next to them),
+/// then copied in verbatim with their seams faded; with a loop the last frame flows into the first.
+pub fn motion_matching_constrained(
+    motion: &Motion,
+    frames: usize,
+    seed: u64,
+    constraints: &Constraints,
+) -> Result<Motion, String> {
+    let placements = constraints.place(motion.frames(), frames)?;
+    let scale = 1.0 / ganimator_stride(motion.fps()) as f64;
+    let pins: Vec<Pin> = placements.iter().map(|p| p.pin(scale)).collect();
+    let mut out = matched(motion, frames, seed, &pins);
+    locks::apply(&mut out, motion, &placements);
+    if let Some(mode) = constraints.looping {
+        let locked: Vec<_> = placements.iter().map(|p| p.result()).collect();
+        locks::close_loop(&mut out, motion, mode, &locked);
+    }
+    Ok(out)
+}
+
+/// Motion matching with `pins` in working frames of the output.
+fn matched(motion: &Motion, frames: usize, seed: u64, pins: &[Pin]) -> Motion {
     let stride = ganimator_stride(motion.fps());
     let work = if stride > 1 { motion.resample_fps(motion.fps() / stride as f64) } else { motion.clone() };
     let features = Features::encode(&work, &FeatureOptions::default()).expect("default options name no joint");
@@ -49,7 +76,7 @@ pub fn motion_matching(motion: &Motion, frames: usize, seed: u64) -> Motion {
     let weighted: Vec<f32> = features.data.iter().enumerate().map(|(k, v)| v * weights[k % channels]).collect();
     // Working frames spanning the output: output frame k shows working time k / stride.
     let work_frames = if frames == 0 { 0 } else { (frames - 1).div_ceil(stride) + 1 };
-    let mut data = synthesize(&weighted, channels, work_frames, seed, &MatchOptions::default());
+    let mut data = synthesize_pinned(&weighted, channels, work_frames, seed, &MatchOptions::default(), pins);
     for (k, v) in data.iter_mut().enumerate() {
         *v /= weights[k % channels];
     }
@@ -75,6 +102,19 @@ fn channel_weights(features: &Features) -> Vec<f32> {
 /// Synthesises `target` frames from `example` (`frames × channels`, row-major, channels already
 /// weighted by the caller so that a squared distance means what it should).
 pub fn synthesize(example: &[f32], channels: usize, target: usize, seed: u64, options: &MatchOptions) -> Vec<f32> {
+    synthesize_pinned(example, channels, target, seed, options, &[])
+}
+
+/// [`synthesize`] with the example's frames fixed where `pins` say (frames of the target) at
+/// every level, before and after every match-and-blend step.
+pub fn synthesize_pinned(
+    example: &[f32],
+    channels: usize,
+    target: usize,
+    seed: u64,
+    options: &MatchOptions,
+    pins: &[Pin],
+) -> Vec<f32> {
     let frames = example.len() / channels.max(1);
     if target == 0 || frames == 0 {
         return vec![0.0; target * channels];
@@ -99,8 +139,10 @@ pub fn synthesize(example: &[f32], channels: usize, target: usize, seed: u64, op
         let level_example = resample_rows(example, channels, length);
         let keys = basis.project(&level_example);
         synth = resample_rows(&synth, channels, level_length(length, scale, target, last));
+        pin_rows(&mut synth, example, channels, pins, target);
         for _ in 0..options.steps {
             synth = match_and_blend(&synth, &level_example, &keys, &basis, options);
+            pin_rows(&mut synth, example, channels, pins, target);
         }
     }
     synth
@@ -146,13 +188,30 @@ pub(crate) fn resample_rows(data: &[f32], channels: usize, target: usize) -> Vec
     let mut out = Vec::with_capacity(target * channels);
     for k in 0..target {
         let t = if target > 1 { k as f64 * (frames - 1) as f64 / (target - 1) as f64 } else { 0.0 };
-        let i = (t.floor() as usize).min(frames - 1);
-        let j = (i + 1).min(frames - 1);
-        let w = (t - i as f64) as f32;
-        let (a, b) = (&data[i * channels..(i + 1) * channels], &data[j * channels..(j + 1) * channels]);
-        out.extend(a.iter().zip(b).map(|(x, y)| x + (y - x) * w));
+        out.extend(row_at(data, channels, t));
     }
     out
+}
+
+/// The frame at fractional time `t` of `frames × channels` data, linearly interpolated.
+fn row_at(data: &[f32], channels: usize, t: f64) -> impl Iterator<Item = f32> + '_ {
+    let frames = data.len() / channels;
+    let t = t.clamp(0.0, (frames - 1) as f64);
+    let i = (t.floor() as usize).min(frames - 1);
+    let j = (i + 1).min(frames - 1);
+    let w = (t - i as f64) as f32;
+    let (a, b) = (&data[i * channels..(i + 1) * channels], &data[j * channels..(j + 1) * channels]);
+    a.iter().zip(b).map(move |(x, y)| x + (y - x) * w)
+}
+
+/// Sets the pinned frames of one level of the synthesis (standing for `target` frames) to the
+/// example's frames there.
+fn pin_rows(synth: &mut [f32], example: &[f32], channels: usize, pins: &[Pin], target: usize) {
+    for (t, source) in pinned_frames(pins, target, synth.len() / channels) {
+        for (slot, value) in synth[t * channels..(t + 1) * channels].iter_mut().zip(row_at(example, channels, source)) {
+            *slot = value;
+        }
+    }
 }
 
 /// One GenMM step: nearest example patch for every synthesis patch under the completeness-

@@ -9,8 +9,10 @@
 pub mod cost;
 pub mod kinematic;
 pub mod patch;
+pub mod seams;
 
 pub use patch::{PatchScores, patch_scores};
+pub use seams::{ConstraintScores, SeamKind, SeamScore, score_constraints};
 
 use glam::Vec3;
 use motif_motion::Motion;

@@ -52,6 +52,22 @@ pub fn patch_scores(original: &[f32], result: &[f32], channels: usize) -> PatchS
     }
 }
 
+/// Local diversity over only the result windows that `kept` accepts for every frame they hold
+/// (e.g. windows clear of locked frames); `None` where no window is kept.
+pub fn local_diversity_where(original: &[f32], result: &[f32], channels: usize, kept: impl Fn(usize) -> bool) -> Option<f64> {
+    let (rows, cols) = (result.len() / channels.max(1), original.len() / channels.max(1));
+    let mut cost = squared_distances(result, original, channels);
+    cost.iter_mut().for_each(|c| *c = c.sqrt());
+    let nearest = nearest_windows(&cost, rows, cols)?;
+    let costs: Vec<f64> = nearest
+        .iter()
+        .enumerate()
+        .filter(|&(start, _)| (start..start + LOCAL_WINDOW).all(&kept))
+        .map(|(_, &(_, sum))| sum as f64 / LOCAL_WINDOW as f64)
+        .collect();
+    (!costs.is_empty()).then(|| costs.iter().sum::<f64>() / costs.len() as f64)
+}
+
 // GANimator's loops take `len − window` windows (the last full window is left out); kept here so
 // the figures compare with its papers.
 fn window_count(len: usize, w: usize) -> usize {

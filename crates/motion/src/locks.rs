@@ -267,49 +267,84 @@ pub fn smoothstep(x: f32) -> f32 {
 
 /// Copies each placed lock of `original` into `result` verbatim (every joint's rotation and
 /// translation; the root's height too, its floor position offset to continue the result's path)
-/// and fades the difference the copy makes into the frames around it, so the result flows into and
-/// out of each lock. After a lock the rest of the result moves with the lock's end on the floor,
-/// so the path does not jump.
+/// and fades into the frames around it the difference between them and the original's own frames
+/// next to the lock, so each seam steps as the original steps there. After a lock the rest of the
+/// result moves with the lock's end on the floor, so the path does not jump.
 pub fn apply(result: &mut Motion, original: &Motion, placements: &[Placement]) {
     let n = result.skeleton.len();
     let up = original.up_axis();
     let limits = Limits::of(original);
     let frames = result.frames();
+    let floor_of = |mut v: Vec3| {
+        v[up] = 0.0;
+        v
+    };
     for (k, p) in placements.iter().enumerate() {
         let free_before = p.at - placements[..k].last().map_or(0, |q| q.result().end);
         let free_after = placements.get(k + 1).map_or(frames, |q| q.at) - p.result().end;
-        let root_shift = {
-            let mut d = result.translations[p.at * n] - original.translations[p.source.start * n];
-            d[up] = 0.0;
-            d
+        let (before, after) = (neighbour(original, p.source.start, false), neighbour(original, p.source.end - 1, true));
+        // The lock's path starts one original step after where the result stands before it.
+        let root_shift = match p.at {
+            0 => floor_of(result.translations[0] - original.translations[p.source.start * n]),
+            at => floor_of(result.translations[(at - 1) * n] - before.1[0]),
         };
-        let locked = |s: usize| {
-            let mut translations = original.frame_translations(s).to_vec();
+        let shifted = |(rotations, mut translations): Pose| {
             translations[0] += root_shift;
-            (original.frame_rotations(s).to_vec(), translations)
+            (rotations, translations)
         };
-        let (first, last) = (locked(p.source.start), locked(p.source.end - 1));
-        let into = Offset::between(result, p.at, (&first.0, &first.1));
-        let out_of = Offset::between(result, p.result().end - 1, (&last.0, &last.1));
+        let (before, after) = (shifted(before), shifted(after));
+        let into = (p.at > 0).then(|| Offset::between(result, p.at - 1, (&before.0, &before.1)));
+        let out_of = (p.result().end < frames).then(|| Offset::between(result, p.result().end, (&after.0, &after.1)));
         for (s, t) in p.source.clone().zip(p.result()) {
-            let (rotations, translations) = locked(s);
+            let (rotations, translations) =
+                shifted((original.frame_rotations(s).to_vec(), original.frame_translations(s).to_vec()));
             result.rotations[t * n..(t + 1) * n].copy_from_slice(&rotations);
             result.translations[t * n..(t + 1) * n].copy_from_slice(&translations);
         }
-        let blend = limits.blend_frames(&into, free_before);
-        into.fade(result, (0..p.at).rev(), blend);
-        // The floor offset after the lock is kept for good (the path continues from the lock's
-        // end); the rest of the difference fades.
-        let mut floor = out_of.translations[0];
-        floor[up] = 0.0;
-        for t in p.result().end..frames {
-            result.translations[t * n] += floor;
+        if let Some(into) = into {
+            let blend = limits.blend_frames(&into, free_before);
+            into.fade(result, (0..p.at).rev(), blend);
         }
-        let mut fading = out_of;
-        fading.translations[0] -= floor;
-        let blend = limits.blend_frames(&fading, free_after);
-        fading.fade(result, p.result().end..frames, blend);
+        if let Some(mut out_of) = out_of {
+            // The floor offset after the lock is kept for good (the path continues from the
+            // lock's end); the rest of the difference fades.
+            let floor = floor_of(out_of.translations[0]);
+            for t in p.result().end..frames {
+                result.translations[t * n] += floor;
+            }
+            out_of.translations[0] -= floor;
+            let blend = limits.blend_frames(&out_of, free_after);
+            out_of.fade(result, p.result().end..frames, blend);
+        }
     }
+}
+
+/// A frame's rotations and translations, one per joint.
+type Pose = (Vec<Quat>, Vec<Vec3>);
+
+/// The original's pose next to frame `s` (after it when `forward`): its own frame where the clip
+/// has one, else one step beyond its end.
+fn neighbour(motion: &Motion, s: usize, forward: bool) -> Pose {
+    let last = motion.frames() - 1;
+    let pose = |t: usize| (motion.frame_rotations(t).to_vec(), motion.frame_translations(t).to_vec());
+    match (forward, s) {
+        (true, s) if s < last => pose(s + 1),
+        (false, s) if s > 0 => pose(s - 1),
+        _ if last == 0 => pose(s),
+        (true, s) => beyond(motion, s, s - 1),
+        (false, s) => beyond(motion, s, s + 1),
+    }
+}
+
+/// The pose one frame past `from`, away from its neighbour `toward`, each joint carrying on at
+/// the step between them.
+fn beyond(motion: &Motion, from: usize, toward: usize) -> Pose {
+    let (r1, r0) = (motion.frame_rotations(from), motion.frame_rotations(toward));
+    let (p1, p0) = (motion.frame_translations(from), motion.frame_translations(toward));
+    (
+        r1.iter().zip(r0).map(|(&a, &b)| (a * (b.inverse() * a)).normalize()).collect(),
+        p1.iter().zip(p0).map(|(&a, &b)| 2.0 * a - b).collect(),
+    )
 }
 
 /// Makes the result's last frame flow into its first: the difference between the first frame and
@@ -327,7 +362,7 @@ pub fn close_loop(result: &mut Motion, original: &Motion, mode: Loop, locked: &[
         remove_travel(result, up, &is_locked);
     }
     // What would follow the last frame, taken onto the first: the offset is measured there.
-    let next = next_frame(result);
+    let next = beyond(result, result.frames() - 1, result.frames() - 2);
     let mut offset = Offset::onto((&next.0, &next.1), (result.frame_rotations(0), result.frame_translations(0)));
     // The floor position tiles (or was made to by `remove_travel`): only its height is matched.
     for axis in (0..3).filter(|&a| a != up) {
@@ -353,17 +388,6 @@ pub fn close_loop(result: &mut Motion, original: &Motion, mode: Loop, locked: &[
         let blend = limits.blend_frames(&start, start_room);
         start.fade(result, 0..frames, blend);
     }
-}
-
-/// Each joint's pose one frame after the last, carrying on at its last step.
-fn next_frame(motion: &Motion) -> (Vec<Quat>, Vec<Vec3>) {
-    let t = motion.frames() - 1;
-    let (r1, r0) = (motion.frame_rotations(t), motion.frame_rotations(t - 1));
-    let (p1, p0) = (motion.frame_translations(t), motion.frame_translations(t - 1));
-    (
-        r1.iter().zip(r0).map(|(&a, &b)| (a * (b.inverse() * a)).normalize()).collect(),
-        p1.iter().zip(p0).map(|(&a, &b)| 2.0 * a - b).collect(),
-    )
 }
 
 /// Takes the net horizontal travel (from the first frame to the one after the last) out of the
