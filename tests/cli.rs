@@ -419,3 +419,65 @@ fn export_names_the_file_it_cannot_read_or_write() {
     assert!(String::from_utf8(missing.stderr).unwrap().starts_with("/nonexistent/clip.bvh: "));
     assert!(refusal(&["export", "{}", "-o", "/nonexistent/dir/clip.glb"]).starts_with("/nonexistent/dir/clip.glb: "));
 }
+
+/// The walk from `../shared/bvh`, or `None` (reported) where it is absent.
+fn shared_walk() -> Option<String> {
+    motif_testdata::path("cmu_12_01_walk_pybvh.bvh").map(|p| p.to_str().unwrap().to_string())
+}
+
+#[test]
+fn resize_with_locks_and_a_loop_keeps_them_and_eval_scores_the_seams() {
+    let Some(walk) = shared_walk() else { return };
+    // 120 fps: 1s:2s is frames 120–239, placed at frame 300 of the 600.
+    for method in ["match", "gan"] {
+        let out = scratch(&format!("walk-locked-{method}.bvh"));
+        let locks = ["--lock", "0:10", "--lock", "1s:2s@300", "--loop", "--in-place"];
+        let mut args =
+            vec!["resize", &walk, "--frames", "600", "--method", method, "--preset", "tiny", "-o", out.to_str().unwrap()];
+        args.extend(locks);
+        let run = motif(&args);
+        assert!(run.status.success(), "{method}: {}", String::from_utf8_lossy(&run.stderr));
+        let mut args = vec!["eval", &walk, out.to_str().unwrap()];
+        args.extend(locks);
+        let eval = motif(&args);
+        assert!(eval.status.success(), "{method}: {}", String::from_utf8_lossy(&eval.stderr));
+        let text = String::from_utf8(eval.stdout).unwrap();
+        for seam in
+            ["out of lock  at frame 10 ", "into lock    at frame 300 ", "out of lock  at frame 420 ", "loop         last → first"]
+        {
+            assert!(text.contains(seam), "{method}: no {seam:?} in\n{text}");
+        }
+        // Read back from the file: every locked frame is the original's.
+        let error: f64 = text.split("locked frames off by at most ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+        assert!(error < 1e-4, "{method}: locked frames off by {error} rad");
+    }
+}
+
+#[test]
+fn bad_locks_are_one_line_errors() {
+    let out = scratch("locks.bvh");
+    let o = out.to_str().unwrap();
+    let resize = |extra: &[&str]| {
+        let mut args = vec!["resize", "{}", "--frames", "40", "--method", "match", "-o", o];
+        args.extend(extra);
+        refusal(&args)
+    };
+    assert_eq!(resize(&["--lock", "10:60"]), "motif: lock 10:60 ends past the clip's 40 frames");
+    assert_eq!(resize(&["--lock", "20:10"]), "motif: lock 20:10 is empty (its end must come after its start)");
+    assert_eq!(
+        resize(&["--lock", "0:20", "--lock", "10:30"]),
+        "motif: locks 0:20 and 10:30 overlap in the result (frames 10–19); place them apart with @AT"
+    );
+    assert_eq!(resize(&["--lock", "0:20@30"]), "motif: lock 0:20@30 ends past the 40-frame result");
+    assert_eq!(
+        resize(&["--lock", "0:40", "--loop"]),
+        "motif: a loop needs unlocked frames at the result's start or end to close over"
+    );
+    assert!(resize(&["--lock", "ten:20"]).contains("\"ten\" is not a frame number or a time in seconds"));
+    assert!(resize(&["--lock", "10"]).contains("\"10\" is not START:END"));
+    assert!(resize(&["--in-place"]).contains("--loop"));
+    let line = refusal(&["resize", "{}", "--frames", "20", "--method", "gan", "--preset", "tiny", "--lock", "0:30", "-o", o]);
+    assert_eq!(line, "motif: lock 0:30 (30 frames) is longer than the 20-frame result");
+    let line = refusal(&["resize", "{}", "--frames", "40", "--method", "seam", "--loop", "-o", o]);
+    assert_eq!(line, "motif: --lock and --loop work with --method gan or match, not seam");
+}

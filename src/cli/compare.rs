@@ -58,7 +58,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
     if !args.no_gan {
         let start = Instant::now();
-        let result = gan_resize(&original, frames, &args.gan)?;
+        let result = gan_resize(&original, frames, &args.gan, &Default::default())?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
         let label = match args.gan.model {
             Some(_) => "Pyramid GAN (trained model loaded)".to_string(),

@@ -1,8 +1,8 @@
 //! `motif eval ORIGINAL RESULT...`: every metric of each result against its original, and how
 //! different the results are from one another.
 
-use super::{Failure, read_bvh};
-use motif_metrics::{Metrics, evaluate_shared, inter_sample_diversity};
+use super::{ConstraintArgs, Failure, read_bvh};
+use motif_metrics::{ConstraintScores, Metrics, evaluate_shared, inter_sample_diversity, score_constraints};
 use motif_motion::Motion;
 use std::path::{Path, PathBuf};
 
@@ -14,6 +14,9 @@ pub struct Args {
     /// name, e.g. another tool's output without the finger joints; lengths rescaled).
     #[arg(required = true)]
     pub results: Vec<PathBuf>,
+    /// The locks and loop the results were made with: their seams are scored too.
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {
@@ -35,10 +38,26 @@ pub fn run(args: Args) -> Result<(), Failure> {
         }
         results.push((path, metrics, result));
     }
+    let constraints = args.constraints.resolve(&original);
+    let mut seams = Vec::new();
+    if !constraints.is_empty() {
+        for (path, _, result) in &results {
+            if result.skeleton != original.skeleton {
+                return Err(Failure(format!(
+                    "{}: --lock and --loop scores need a result on the original's skeleton",
+                    path.display()
+                )));
+            }
+            let placements =
+                constraints.place(original.frames(), result.frames()).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+            seams.push((path, score_constraints(&original, result, &placements, constraints.looping.is_some())));
+        }
+    }
     if let [(_, metrics, _)] = results.as_slice() {
         for (column, value) in Metrics::COLUMNS.iter().zip(metrics.formatted()) {
             println!("{:<18} {:>10}   {}", column.label, value, column.reading);
         }
+        seams.iter().for_each(|(path, scores)| print_seams(path, scores));
         return Ok(());
     }
     println!("| result | {} |", Metrics::COLUMNS.map(|c| c.label).join(" | "));
@@ -46,6 +65,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     for (path, metrics, _) in &results {
         println!("| {} | {} |", path.display(), metrics.formatted().join(" | "));
     }
+    seams.iter().for_each(|(path, scores)| print_seams(path, scores));
     let samples: Vec<Motion> = results.into_iter().map(|(_, _, m)| m).collect();
     match inter_sample_diversity(&samples) {
         Some(d) => println!(
@@ -54,6 +74,26 @@ pub fn run(args: Args) -> Result<(), Failure> {
         None => println!("\ninter-sample diversity –   (results on different skeletons, or too short)"),
     }
     Ok(())
+}
+
+/// Each seam's frame change and jerk against the original's, the locked frames' error and the
+/// diversity outside the locks.
+fn print_seams(path: &Path, scores: &ConstraintScores) {
+    println!("\nseams of {} (the original's largest frame change: {:.3} rad)", path.display(), scores.original_largest_change);
+    for seam in &scores.seams {
+        let place = if seam.frame == 0 { "last → first".to_string() } else { format!("at frame {}", seam.frame) };
+        println!(
+            "  {:<12} {:<16} change {:.3} rad ({:.0}th percentile of the original's steps)   jerk {:.1} heights/s³ ({:.0}th percentile)",
+            seam.kind.name(),
+            place,
+            seam.change,
+            seam.change_percentile,
+            seam.jerk,
+            seam.jerk_percentile
+        );
+    }
+    let diversity = scores.diversity_outside.map_or("–".to_string(), |d| format!("{d:.3}"));
+    println!("  locked frames off by at most {:.2e} rad; local diversity outside the locks {diversity}", scores.locked_error);
 }
 
 fn list(names: &[String]) -> String {

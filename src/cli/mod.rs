@@ -141,3 +141,78 @@ impl Length {
         length.frames(motion.frames(), motion.frame_time).map_err(|why| Failure::flag(length.unit.name(), why))
     }
 }
+
+/// Locked segments and loops, as `resize` and `eval` take them.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct ConstraintArgs {
+    /// Keep frames START:END of the original (END exclusive) verbatim in the result; seconds with
+    /// an `s` suffix (`2.5s:4s`); `@AT` places it at that frame (or second) of the result, else
+    /// at the proportionally matching time. Repeatable.
+    #[arg(long = "lock", value_name = "START:END[@AT]", value_parser = parse_lock)]
+    pub locks: Vec<LockSpec>,
+    /// Make the result loop: its last frame flows into its first (the root path tiles).
+    #[arg(long = "loop")]
+    pub looping: bool,
+    /// With --loop, take out the net travel so the loop plays on the spot.
+    #[arg(long, requires = "looping")]
+    pub in_place: bool,
+}
+
+/// A frame, or a time in seconds, as the command line gave it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Instant {
+    Frame(usize),
+    Seconds(f64),
+}
+
+impl Instant {
+    fn parse(text: &str) -> Result<Instant, String> {
+        let bad = || format!("{text:?} is not a frame number or a time in seconds (e.g. 2.5s)");
+        match text.strip_suffix('s') {
+            Some(seconds) => match seconds.parse::<f64>() {
+                Ok(s) if s.is_finite() && s >= 0.0 => Ok(Instant::Seconds(s)),
+                _ => Err(bad()),
+            },
+            None => text.parse().map(Instant::Frame).map_err(|_| bad()),
+        }
+    }
+
+    fn frame(self, frame_time: f64) -> usize {
+        match self {
+            Instant::Frame(f) => f,
+            Instant::Seconds(s) => (s / frame_time).round() as usize,
+        }
+    }
+}
+
+/// One `--lock` value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LockSpec {
+    pub start: Instant,
+    pub end: Instant,
+    pub at: Option<Instant>,
+}
+
+fn parse_lock(text: &str) -> Result<LockSpec, String> {
+    let (range, at) = match text.split_once('@') {
+        Some((range, at)) => (range, Some(Instant::parse(at)?)),
+        None => (text, None),
+    };
+    let (start, end) = range.split_once(':').ok_or_else(|| format!("{text:?} is not START:END"))?;
+    Ok(LockSpec { start: Instant::parse(start)?, end: Instant::parse(end)?, at })
+}
+
+impl ConstraintArgs {
+    /// The locks in frames of `original` (and of the result for `@AT`), and the loop.
+    pub fn resolve(&self, original: &motif_motion::Motion) -> motif_motion::locks::Constraints {
+        use motif_motion::locks::{Constraints, Lock, Loop};
+        let ft = original.frame_time;
+        let locks = self
+            .locks
+            .iter()
+            .map(|l| Lock { frames: l.start.frame(ft)..l.end.frame(ft), at: l.at.map(|a| a.frame(ft)) })
+            .collect();
+        let looping = self.looping.then_some(if self.in_place { Loop::InPlace } else { Loop::Tile });
+        Constraints { locks, looping }
+    }
+}

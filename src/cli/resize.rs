@@ -2,12 +2,13 @@
 //! at a new length; `--method` picks a training-free method instead.
 
 use super::eval::read_motion;
-use super::{Failure, Length};
+use super::{ConstraintArgs, Failure, Length};
 use clap::ValueEnum;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
 use motif_methods::Method;
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
+use motif_motion::locks::Constraints;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -30,6 +31,8 @@ pub struct Args {
     pub method: ResizeMethod,
     #[command(flatten)]
     pub gan: GanArgs,
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
     /// Output BVH file.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -91,16 +94,31 @@ fn parse_preset(name: &str) -> Result<Preset, String> {
 pub fn run(args: Args) -> Result<(), Failure> {
     let motion = read_motion(&args.input)?;
     let frames = args.length.frames_for(&motion)?;
+    let constraints = args.constraints.resolve(&motion);
     let out = match args.method {
-        ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan)?,
+        ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan, &constraints)?,
+        ResizeMethod::Other(Method::Match) => {
+            motif_methods::motion_matching_constrained(&motion, frames, args.gan.seed, &constraints)
+                .map_err(constraint_failure)?
+        }
+        ResizeMethod::Other(method) if !constraints.is_empty() => {
+            return Err(Failure(format!("motif: --lock and --loop work with --method gan or match, not {}", method.name())));
+        }
         ResizeMethod::Other(method) => motif_methods::run(method, &motion, frames, args.gan.seed),
     };
     let text = motif_bvh::write(&out.to_bvh());
     std::fs::write(&args.output, text).map_err(|e| Failure::io(&args.output, e))
 }
 
-/// Trains (or loads) a model for `motion` and generates `frames` frames with it.
-pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Motion, Failure> {
+/// A lock or loop the engines refused, as one line.
+fn constraint_failure(why: String) -> Failure {
+    Failure(format!("motif: {why}"))
+}
+
+/// Trains (or loads) a model for `motion` and generates `frames` frames with it, keeping
+/// `constraints` (checked before training).
+pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs, constraints: &Constraints) -> Result<Motion, Failure> {
+    constraints.place(motion.frames(), frames).map_err(constraint_failure)?;
     // A GPU refuses a buffer past its limit: what cannot fit is refused before training.
     let (device, max_buffer) = match args.device {
         DeviceArg::Flex => (burn::prelude::Device::flex(), None),
@@ -129,7 +147,10 @@ pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Moti
         std::fs::write(path, model.to_bytes()).map_err(|e| Failure::io(path, e))?;
     }
     let options = GenerateOptions { seed: args.seed, keep_structure: args.keep_structure, ..GenerateOptions::default() };
-    model.generate(&device, frames, &options).map_err(Failure)
+    if constraints.is_empty() {
+        return model.generate(&device, frames, &options).map_err(Failure);
+    }
+    model.generate_constrained(&device, frames, &options, motion, constraints).map_err(constraint_failure)
 }
 
 /// `output`: the frames to generate after, and the GPU's buffer limit if there is one.
