@@ -7,6 +7,7 @@ use burn::prelude::Device;
 use motif_gan::{self as gan, Config, Preset, Trainer};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
+use motif_motion::locks::Constraints;
 
 /// What the preset menu says. `tiny` lets the browser tests (and a curious class) run the whole
 /// pipeline in seconds; it is not meant to look good.
@@ -26,6 +27,8 @@ fn config(preset: &str) -> Result<Config, String> {
 pub struct TrainingRun {
     trainer: Trainer,
     prepared: gan::Prepared,
+    /// The clip at its own rate: locked ranges are copied from it.
+    clip: Motion,
     last_losses: gan::Losses,
 }
 
@@ -42,7 +45,7 @@ impl TrainingRun {
             prepared.check_training(&config, limit)?;
         }
         let trainer = Trainer::new(prepared.train_data(), config, &compute.device).map_err(|e| e.to_string())?;
-        Ok(TrainingRun { trainer, prepared, last_losses: gan::Losses::default() })
+        Ok(TrainingRun { trainer, prepared, clip: motion.clone(), last_losses: gan::Losses::default() })
     }
 
     /// One iteration: the smallest unit of work the trainer has.
@@ -79,40 +82,52 @@ impl TrainingRun {
     /// The model from the levels trained so far (all of them when training ran to the end).
     pub fn finish(self) -> Result<TrainedModel, String> {
         let gan = self.trainer.finish().map_err(|e| e.to_string())?;
-        Ok(TrainedModel(self.prepared.into_model(gan)))
+        Ok(TrainedModel { model: self.prepared.into_model(gan), clip: self.clip })
     }
 }
 
-pub struct TrainedModel(gan::Model);
+pub struct TrainedModel {
+    model: gan::Model,
+    /// The clip it was trained on (or loaded for), at its own rate.
+    clip: Motion,
+}
 
 impl TrainedModel {
     /// Trained levels: the structure slider goes from 0 to one less.
     pub fn levels(&self) -> usize {
-        self.0.gan.generators.len()
+        self.model.gan.generators.len()
     }
 
-    /// Refused with a sentence, before anything is allocated, where the output cannot fit the GPU.
-    pub async fn generate(&self, compute: &Compute, frames: usize, seed: u64, structure: usize) -> Result<Motion, String> {
+    /// Refused with a sentence, before anything is allocated, where the output cannot fit the GPU
+    /// or the constraints do not fit the output.
+    pub async fn generate(
+        &self,
+        compute: &Compute,
+        frames: usize,
+        seed: u64,
+        structure: usize,
+        constraints: &Constraints,
+    ) -> Result<Motion, String> {
         if let Some(limit) = compute.max_buffer {
-            self.0.check_generation(frames, limit)?;
+            self.model.check_generation(frames, limit)?;
         }
         let options = gan::GenerateOptions { seed, keep_structure: structure, ..Default::default() };
-        self.0.generate_async(&compute.device, frames, &options).await
+        self.model.generate_constrained_async(&compute.device, frames, &options, &self.clip, constraints).await
     }
 
     /// The contact joints it was trained with, where they were chosen rather than found.
     pub fn feet(&self) -> Option<Vec<String>> {
-        self.0.options.feet.clone()
+        self.model.options.feet.clone()
     }
 
     pub fn to_bytes(&self) -> Vec<u8> {
-        self.0.to_bytes()
+        self.model.to_bytes()
     }
 
     /// A model file, for `clip`: refused when it was trained on another skeleton.
     pub fn load(bytes: &[u8], clip: &Motion) -> Result<TrainedModel, String> {
         let model = gan::Model::from_bytes(bytes).map_err(|e| e.to_string())?;
         model.check_skeleton(&clip.skeleton)?;
-        Ok(TrainedModel(model))
+        Ok(TrainedModel { model, clip: clip.clone() })
     }
 }

@@ -12,6 +12,7 @@ mod compute;
 mod dom;
 mod engine;
 mod length;
+mod locks;
 mod panels;
 mod plot;
 mod share;
@@ -70,6 +71,7 @@ pub enum Msg {
     Share,
     Compare,
     CloseCompare,
+    Lock(locks::Edit),
 }
 
 /// The training panel's state (the model runs in the worker; the page keeps its file).
@@ -115,6 +117,8 @@ pub struct App {
     preset: String,
     seed: u64,
     structure: usize,
+    /// Locked ranges and the loop switch for the next results.
+    locks: locks::Locks,
     training: Training,
     model: Option<Model>,
     /// A model file being loaded (name and bytes): it replaces `model` once the engine takes it.
@@ -157,6 +161,7 @@ impl Component for App {
             preset: shared.preset.clone().filter(|p| motif_gan::Preset::parse(p).is_some()).unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),
+            locks: locks::Locks::default(),
             training: Training::Idle,
             model: None,
             offered: None,
@@ -312,6 +317,11 @@ impl Component for App {
             Msg::CloseCompare => {
                 self.compare = None;
                 self.show(false);
+            }
+            Msg::Lock(edit) => {
+                let duration =
+                    self.clip.as_ref().map_or(0.0, |c| motif_motion::length::duration(c.performance_frames, c.bvh.frame_time));
+                self.locks.edit(edit, duration);
             }
         }
         true
@@ -572,6 +582,7 @@ impl App {
         self.result = None;
         self.compare = None;
         self.share_link = None;
+        self.locks = locks::Locks::default();
     }
 
     /// Continues a share link once both the clip and the device are ready.
@@ -612,7 +623,14 @@ impl App {
             self.generate_again = true;
             return;
         }
-        self.send(Job::Generate, Request::Generate { model, frames, seed: self.seed, structure: self.structure });
+        let (locks, looping) = self.constraints();
+        self.send(Job::Generate, Request::Generate { model, frames, seed: self.seed, structure: self.structure, locks, looping });
+    }
+
+    /// The locks in frames of the clip the engine trains on, and the loop switch.
+    fn constraints(&self) -> (Vec<(usize, usize)>, bool) {
+        let frame_time = self.clip.as_ref().map_or(1.0, |c| c.bvh.frame_time);
+        (self.locks.frames(frame_time), self.locks.looping)
     }
 
     /// Stops waiting for the result being generated, and for the one asked for after it.

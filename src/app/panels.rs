@@ -189,6 +189,7 @@ pub fn result(app: &App, ctx: &Context<App>) -> Html {
                     value={app.structure.to_string()} onchange={onstructure}/>
                 <span class="muted">{ structure_text(app.structure) }</span>
             </div>
+            { super::locks::control(app, ctx) }
             if let Some(result) = &app.result {
                 <p class="muted" id="result-info">
                     { format!("{} frames, {:.2} s, seed {}, made in {:.0} ms.", result.motion.frames(), result.motion.duration(), result.seed, result.millis) }

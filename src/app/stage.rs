@@ -114,8 +114,11 @@ pub fn transport(app: &App, ctx: &Context<App>) -> Html {
             <button id="play" onclick={act(|| Action::TogglePlay)} title="Play / pause (space)"></button>
             <button onclick={act(|| Action::Step(-1))} title="Previous frame (←)" aria-label="Previous frame">{"◀"}</button>
             <button onclick={act(|| Action::Step(1))} title="Next frame (→)" aria-label="Next frame">{"▶"}</button>
-            <input type="range" class="scrub" id="scrub" min="0" max={play_time.to_string()} step="any"
-                aria-label="Time in seconds" oninput={onscrub}/>
+            <div class="scrub-track">
+                <input type="range" class="scrub" id="scrub" min="0" max={play_time.to_string()} step="any"
+                    aria-label="Time in seconds" oninput={onscrub}/>
+                { super::locks::strip(app, play_time) }
+            </div>
             <span class="readout" id="readout" aria-live="off"></span>
             <label>{"Speed "}
                 <select id="speed" onchange={onspeed}>

@@ -9,6 +9,7 @@ use super::{compare, dom, train};
 use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, js};
 use motif_bvh as bvh;
 use motif_motion::Motion;
+use motif_motion::locks::{Constraints, Lock, Loop};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -138,14 +139,18 @@ fn handle(state: &Shared, id: Id, request: Request) {
                 cancel.set(true);
             }
         }
-        Request::Generate { model, frames, seed, structure } => {
+        Request::Generate { model, frames, seed, structure, locks, looping } => {
             let held = state.borrow().model.clone().filter(|(made_by, _)| *made_by == model);
             let (Some((_, model)), Some(compute)) = (held, found(state)) else {
                 return fail(id, "the engine no longer holds that model: train or load it again".into());
             };
+            let constraints = Constraints {
+                locks: locks.into_iter().map(|(start, end)| Lock { frames: start..end, at: None }).collect(),
+                looping: looping.then_some(Loop::Tile),
+            };
             spawn_local(async move {
                 let start = dom::now_ms();
-                match model.generate(&compute, frames, seed, structure).await {
+                match model.generate(&compute, frames, seed, structure, &constraints).await {
                     Ok(motion) => answer(
                         id,
                         Reply::Generated { bvh: bvh::write(&motion.to_bvh()), seed, structure, millis: dom::now_ms() - start },

@@ -13,8 +13,9 @@ pub mod waiting;
 use serde::{Deserialize, Serialize};
 use std::fmt::Display;
 
-/// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`).
-pub const VERSION: u32 = 2;
+/// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`; 3: the
+/// locks and loop in `Generate`).
+pub const VERSION: u32 = 3;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -47,13 +48,17 @@ pub enum Request {
     Train { bvh: String, preset: String, feet: Option<Vec<String>> },
     /// Stop the training `training` early: it answers with the levels trained so far.
     Cancel { training: Id },
-    /// Generate from the model that the request `model` (a training or a load) made.
+    /// Generate from the model that the request `model` (a training or a load) made; `locks`
+    /// are frame ranges of the clip (end exclusive) to keep verbatim, at their proportional time;
+    /// `looping` makes the last frame flow into the first.
     Generate {
         model: Id,
         frames: usize,
         #[serde(with = "exact")]
         seed: u64,
         structure: usize,
+        locks: Vec<(usize, usize)>,
+        looping: bool,
     },
     /// A model file, for the clip `bvh`: refused when it was trained on another skeleton.
     LoadModel {
@@ -240,7 +245,8 @@ mod tests {
     #[test]
     fn seeds_cross_exactly_as_text() {
         for seed in [0, 1, (1 << 53) + 1, u64::MAX] {
-            let request = ToWorker::new(7, Request::Generate { model: 3, frames: 120, seed, structure: 2 });
+            let request =
+                ToWorker::new(7, Request::Generate { model: 3, frames: 120, seed, structure: 2, locks: vec![], looping: false });
             let value = serde_json::to_value(&request).unwrap();
             assert_eq!(value["request"]["seed"], json!(seed.to_string()), "a string, never a JS number");
             assert_eq!(cross("the page", &request), Ok(request));
@@ -249,7 +255,7 @@ mod tests {
         }
         // 2^53 + 1 as a number has already lost its last bit: refused, not rounded.
         let number = json!({ "version": VERSION, "id": 1, "request": { "kind": "generate", "model": 1, "frames": 9,
-            "seed": 9007199254740993_u64, "structure": 0 } });
+            "seed": 9007199254740993_u64, "structure": 0, "locks": [], "looping": false } });
         assert!(read::<ToWorker>("the page", number).is_err());
         let negative = json!({ "version": VERSION, "id": 2, "request": { "kind": "compare", "bvh": "", "frames": 9,
             "seed": "-1", "gan": null } });
@@ -286,6 +292,7 @@ mod tests {
             Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into(), feet: None },
             Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into(), feet: Some(vec!["LPaw".into(), "RPaw".into()]) },
             Request::Cancel { training: 4 },
+            Request::Generate { model: 3, frames: 90, seed: 1, structure: 0, locks: vec![(0, 10), (40, 55)], looping: true },
             Request::LoadModel { bytes: vec![0, 1, 255], name: "a.motif-model".into(), bvh: "HIERARCHY".into() },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(("MOTION".into(), 3.5)) },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: None },

@@ -94,7 +94,7 @@ fn loops_close_and_in_place_loops_stay_put() {
     let up = original.up_axis();
     let largest = largest_change(&original);
     for mode in [Loop::Tile, Loop::InPlace] {
-        for locked in [vec![], vec![0..20]] {
+        for locked in [vec![], std::iter::once(0..20).collect::<Vec<_>>()] {
             let mut result = original.clone();
             assert!(wrap_seam(&result) > 2.0 * largest, "the clip does not loop by itself");
             close_loop(&mut result, &original, mode, &locked);
