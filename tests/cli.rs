@@ -420,36 +420,36 @@ fn export_names_the_file_it_cannot_read_or_write() {
     assert!(refusal(&["export", "{}", "-o", "/nonexistent/dir/clip.glb"]).starts_with("/nonexistent/dir/clip.glb: "));
 }
 
-/// The walk from `../shared/bvh`, or `None` (reported) where it is absent.
-fn shared_walk() -> Option<String> {
-    motif_testdata::path("cmu_12_01_walk_pybvh.bvh").map(|p| p.to_str().unwrap().to_string())
-}
-
 #[test]
 fn resize_with_locks_and_a_loop_keeps_them_and_eval_scores_the_seams() {
-    let Some(walk) = shared_walk() else { return };
-    // 120 fps: 1s:2s is frames 120–239, placed at frame 300 of the 600.
-    for method in ["match", "gan"] {
-        let out = scratch(&format!("walk-locked-{method}.bvh"));
+    // The walk at 120 fps: 1s:2s is frames 120–239, placed at frame 300 of the 600; the dance at
+    // 100 fps: frames 100–199.
+    for (clip, method, lock_end) in [
+        ("cmu_12_01_walk_pybvh.bvh", "match", 420),
+        ("cmu_12_01_walk_pybvh.bvh", "gan", 420),
+        ("rokoko_jesse_dance.bvh", "match", 400),
+    ] {
+        let Some(path) = motif_testdata::path(clip) else { continue };
+        let input = path.to_str().unwrap();
+        let out = scratch(&format!("{clip}-locked-{method}.bvh"));
         let locks = ["--lock", "0:10", "--lock", "1s:2s@300", "--loop", "--in-place"];
         let mut args =
-            vec!["resize", &walk, "--frames", "600", "--method", method, "--preset", "tiny", "-o", out.to_str().unwrap()];
+            vec!["resize", input, "--frames", "600", "--method", method, "--preset", "tiny", "-o", out.to_str().unwrap()];
         args.extend(locks);
         let run = motif(&args);
-        assert!(run.status.success(), "{method}: {}", String::from_utf8_lossy(&run.stderr));
-        let mut args = vec!["eval", &walk, out.to_str().unwrap()];
+        assert!(run.status.success(), "{clip} {method}: {}", String::from_utf8_lossy(&run.stderr));
+        let mut args = vec!["eval", input, out.to_str().unwrap()];
         args.extend(locks);
         let eval = motif(&args);
-        assert!(eval.status.success(), "{method}: {}", String::from_utf8_lossy(&eval.stderr));
+        assert!(eval.status.success(), "{clip} {method}: {}", String::from_utf8_lossy(&eval.stderr));
         let text = String::from_utf8(eval.stdout).unwrap();
-        for seam in
-            ["out of lock  at frame 10 ", "into lock    at frame 300 ", "out of lock  at frame 420 ", "loop         last → first"]
-        {
-            assert!(text.contains(seam), "{method}: no {seam:?} in\n{text}");
+        let lock_end = format!("out of lock  at frame {lock_end} ");
+        for seam in ["out of lock  at frame 10 ", "into lock    at frame 300 ", &lock_end, "loop         last → first"] {
+            assert!(text.contains(seam), "{clip} {method}: no {seam:?} in\n{text}");
         }
         // Read back from the file: every locked frame is the original's.
         let error: f64 = text.split("locked frames off by at most ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
-        assert!(error < 1e-4, "{method}: locked frames off by {error} rad");
+        assert!(error < 1e-4, "{clip} {method}: locked frames off by {error} rad");
     }
 }
 

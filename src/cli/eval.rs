@@ -42,7 +42,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     let mut seams = Vec::new();
     if !constraints.is_empty() {
         for (path, _, result) in &results {
-            if result.skeleton != original.skeleton {
+            // The same joints in the same tree (a written file may round its offsets).
+            let tree = |m: &Motion| m.skeleton.joints.iter().map(|j| (j.name.clone(), j.parent)).collect::<Vec<_>>();
+            if tree(result) != tree(&original) {
                 return Err(Failure(format!(
                     "{}: --lock and --loop scores need a result on the original's skeleton",
                     path.display()
