@@ -279,9 +279,12 @@ pub fn apply(result: &mut Motion, original: &Motion, placements: &[Placement]) {
         v[up] = 0.0;
         v
     };
+    // The root's floor path eases into and out of each lock over half a second.
+    let floor_span = ((0.5 / original.frame_time).round() as usize).max(MIN_BLEND);
     for (k, p) in placements.iter().enumerate() {
         let free_before = p.at - placements[..k].last().map_or(0, |q| q.result().end);
         let free_after = placements.get(k + 1).map_or(frames, |q| q.at) - p.result().end;
+        ease_floor(result, original, Side::Into { at: p.at, start: p.source.start }, floor_span.min(free_before), up);
         let (before, after) = (neighbour(original, p.source.start, false), neighbour(original, p.source.end - 1, true));
         // The lock's path starts one original step after where the result stands before it.
         let root_shift = match p.at {
@@ -306,16 +309,62 @@ pub fn apply(result: &mut Motion, original: &Motion, placements: &[Placement]) {
             into.fade(result, (0..p.at).rev(), blend);
         }
         if let Some(mut out_of) = out_of {
-            // The floor offset after the lock is kept for good (the path continues from the
-            // lock's end); the rest of the difference fades.
-            let floor = floor_of(out_of.translations[0]);
-            for t in p.result().end..frames {
-                result.translations[t * n] += floor;
-            }
-            out_of.translations[0] -= floor;
+            // The floor path continues from the lock's end; the rest of the difference fades.
+            ease_floor(result, original, Side::OutOf { end: p.result().end, last: p.source.end - 1 }, floor_span, up);
+            out_of.translations[0] = out_of.translations[0] - floor_of(out_of.translations[0]);
             let blend = limits.blend_frames(&out_of, free_after);
             out_of.fade(result, p.result().end..frames, blend);
         }
+    }
+}
+
+/// Which side of a lock [`ease_floor`] works on: the frames before result frame `at` (showing
+/// original frame `start`), or those from result frame `end` on (after original frame `last`).
+enum Side {
+    Into { at: usize, start: usize },
+    OutOf { end: usize, last: usize },
+}
+
+/// Re-integrates the root's floor path next to a lock with each step blended toward the
+/// original's step at the same distance from the lock (all of it next to the lock, none `span`
+/// frames away): the path meets the lock at the original's speed. Into a lock the frame `span`
+/// before it stays put; out of one the path starts from the lock's last frame, and the frames
+/// past the span keep their own steps.
+fn ease_floor(result: &mut Motion, original: &Motion, side: Side, span: usize, up: usize) {
+    let n = result.skeleton.len();
+    let last = original.frames() - 1;
+    let floor = |v: Vec3| {
+        let mut v = v;
+        v[up] = 0.0;
+        v
+    };
+    // The original's floor step into frame `s` (its first or last step beyond its ends).
+    let original_step = |s: isize| {
+        let s = s.clamp(1, last.max(1) as isize) as usize;
+        floor(original.translations[s.min(last) * n] - original.translations[(s - 1).min(last) * n])
+    };
+    let weight = |distance: usize| if span == 0 { 0.0 } else { 1.0 - smoothstep(distance as f32 / span as f32) };
+    let (frames, steps): (Vec<usize>, Vec<Vec3>) = match side {
+        Side::Into { at, start } if span > 1 => (at - span + 1..at)
+            .map(|t| {
+                let distance = at - t;
+                let own = floor(result.translations[t * n] - result.translations[(t - 1) * n]);
+                (t, own.lerp(original_step(start as isize - distance as isize), weight(distance)))
+            })
+            .unzip(),
+        Side::OutOf { end, last: source } => (end..result.frames())
+            .map(|t| {
+                let distance = t + 1 - end;
+                let own = floor(result.translations[t * n] - result.translations[(t - 1) * n]);
+                (t, own.lerp(original_step((source + distance) as isize), weight(distance)))
+            })
+            .unzip(),
+        Side::Into { .. } => return,
+    };
+    for (t, step) in frames.into_iter().zip(steps) {
+        let height = result.translations[t * n][up];
+        result.translations[t * n] = result.translations[(t - 1) * n] + step;
+        result.translations[t * n][up] = height;
     }
 }
 
