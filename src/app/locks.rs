@@ -102,17 +102,18 @@ pub fn control(app: &App, ctx: &Context<App>) -> Html {
     }
 }
 
-/// The locked ranges as marks under the timeline, which spans `play_time` seconds.
+/// The locked ranges as marks under the timeline, which spans `play_time` seconds (SVG: the page's
+/// content security policy refuses inline styles).
 pub fn strip(app: &App, play_time: f64) -> Html {
     if app.locks.ranges.is_empty() || play_time <= 0.0 {
         return html! {};
     }
-    let percent = |s: f64| 100.0 * (s / play_time).clamp(0.0, 1.0);
+    let x = |s: f64| 1000.0 * (s / play_time).clamp(0.0, 1.0);
     html! {
-        <div class="lock-strip" id="lock-strip" aria-hidden="true">
+        <svg class="lock-strip" id="lock-strip" viewBox="0 0 1000 1" preserveAspectRatio="none" aria-hidden="true">
             { for app.locks.ranges.iter().map(|&(start, end)| html! {
-                <span class="lock-mark" style={format!("left: {:.3}%; width: {:.3}%", percent(start), percent(end) - percent(start))}></span>
+                <rect class="lock-mark" x={format!("{:.2}", x(start))} y="0" width={format!("{:.2}", x(end) - x(start))} height="1"/>
             }) }
-        </div>
+        </svg>
     }
 }
