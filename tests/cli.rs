@@ -546,3 +546,65 @@ fn resize_writes_numbered_variations_from_one_model_with_their_metrics() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(std::fs::read_to_string(&single).unwrap(), texts[0]);
 }
+
+#[test]
+fn resize_with_locks_and_a_loop_keeps_them_and_eval_scores_the_seams() {
+    // The walk at 120 fps: 1s:2s is frames 120–239, placed at frame 300 of the 600; the dance at
+    // 100 fps: frames 100–199.
+    for (clip, method, lock_end) in [
+        ("cmu_12_01_walk_pybvh.bvh", "match", 420),
+        ("cmu_12_01_walk_pybvh.bvh", "gan", 420),
+        ("rokoko_jesse_dance.bvh", "match", 400),
+    ] {
+        let Some(path) = motif_testdata::path(clip) else { continue };
+        let input = path.to_str().unwrap();
+        let out = scratch(&format!("{clip}-locked-{method}.bvh"));
+        let locks = ["--lock", "0:10", "--lock", "1s:2s@300", "--loop", "--in-place"];
+        let mut args =
+            vec!["resize", input, "--frames", "600", "--method", method, "--preset", "tiny", "-o", out.to_str().unwrap()];
+        args.extend(locks);
+        let run = motif(&args);
+        assert!(run.status.success(), "{clip} {method}: {}", String::from_utf8_lossy(&run.stderr));
+        let mut args = vec!["eval", input, out.to_str().unwrap()];
+        args.extend(locks);
+        let eval = motif(&args);
+        assert!(eval.status.success(), "{clip} {method}: {}", String::from_utf8_lossy(&eval.stderr));
+        let text = String::from_utf8(eval.stdout).unwrap();
+        let lock_end = format!("out of lock  at frame {lock_end} ");
+        for seam in ["out of lock  at frame 10 ", "into lock    at frame 300 ", &lock_end, "loop         last → first"] {
+            assert!(text.contains(seam), "{clip} {method}: no {seam:?} in\n{text}");
+        }
+        // Read back from the file: every locked frame is the original's.
+        let error: f64 = text.split("locked frames off by at most ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+        assert!(error < 1e-4, "{clip} {method}: locked frames off by {error} rad");
+    }
+}
+
+#[test]
+fn bad_locks_are_one_line_errors() {
+    let out = scratch("locks.bvh");
+    let o = out.to_str().unwrap();
+    let resize = |extra: &[&str]| {
+        let mut args = vec!["resize", "{}", "--frames", "40", "--method", "match", "-o", o];
+        args.extend(extra);
+        refusal(&args)
+    };
+    assert_eq!(resize(&["--lock", "10:60"]), "motif: lock 10:60 ends past the clip's 40 frames");
+    assert_eq!(resize(&["--lock", "20:10"]), "motif: lock 20:10 is empty (its end must come after its start)");
+    assert_eq!(
+        resize(&["--lock", "0:20", "--lock", "10:30"]),
+        "motif: locks 0:20 and 10:30 overlap in the result (frames 10–19); place them apart with @AT"
+    );
+    assert_eq!(resize(&["--lock", "0:20@30"]), "motif: lock 0:20@30 ends past the 40-frame result");
+    assert_eq!(
+        resize(&["--lock", "0:40", "--loop"]),
+        "motif: a loop needs unlocked frames at the result's start or end to close over"
+    );
+    assert!(resize(&["--lock", "ten:20"]).contains("\"ten\" is not a frame number or a time in seconds"));
+    assert!(resize(&["--lock", "10"]).contains("\"10\" is not START:END"));
+    assert!(resize(&["--in-place"]).contains("--loop"));
+    let line = refusal(&["resize", "{}", "--frames", "20", "--method", "gan", "--preset", "tiny", "--lock", "0:30", "-o", o]);
+    assert_eq!(line, "motif: lock 0:30 (30 frames) is longer than the 20-frame result");
+    let line = refusal(&["resize", "{}", "--frames", "40", "--method", "seam", "--loop", "-o", o]);
+    assert_eq!(line, "motif: --lock and --loop work with --method gan or match, not seam");
+}

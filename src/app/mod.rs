@@ -13,6 +13,7 @@ mod crowd;
 mod dom;
 mod engine;
 mod length;
+mod locks;
 mod panels;
 mod plot;
 mod selection;
@@ -85,6 +86,7 @@ pub enum Msg {
     /// The model of the clip whose key is given was kept, or why not.
     Stored(String, Result<(), String>),
     UseKept,
+    Lock(locks::Edit),
 }
 
 /// The training panel's state (the model runs in the worker; the page keeps its file).
@@ -132,6 +134,8 @@ pub struct App {
     preset: String,
     seed: u64,
     structure: usize,
+    /// Locked ranges and the loop switch for the next results.
+    locks: locks::Locks,
     training: Training,
     model: Option<Model>,
     /// A model file being loaded (name and bytes): it replaces `model` once the engine takes it.
@@ -187,6 +191,7 @@ impl Component for App {
             preset: shared.preset.clone().filter(|p| motif_gan::Preset::parse(p).is_some()).unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),
+            locks: locks::Locks::default(),
             training: Training::Idle,
             model: None,
             offered: None,
@@ -385,6 +390,11 @@ impl Component for App {
                 if let store::Shelf::Offered(kept) = std::mem::take(&mut self.shelf) {
                     self.load_model("the last model kept in this browser".into(), kept.bytes);
                 }
+            }
+            Msg::Lock(edit) => {
+                let duration =
+                    self.clip.as_ref().map_or(0.0, |c| motif_motion::length::duration(c.performance_frames, c.bvh.frame_time));
+                self.locks.edit(edit, duration);
             }
         }
         true
@@ -667,6 +677,7 @@ impl App {
         self.result = None;
         self.compare = None;
         self.share_link = None;
+        self.locks = locks::Locks::default();
     }
 
     /// Continues a share link once both the clip and the device are ready.
@@ -709,7 +720,14 @@ impl App {
             self.generate_again = true;
             return;
         }
-        self.send(Job::Generate, Request::Generate { model, frames, seed: self.seed, structure: self.structure });
+        let (locks, looping) = self.constraints();
+        self.send(Job::Generate, Request::Generate { model, frames, seed: self.seed, structure: self.structure, locks, looping });
+    }
+
+    /// The locks in frames of the clip the engine trains on, and the loop switch.
+    fn constraints(&self) -> (Vec<(usize, usize)>, bool) {
+        let frame_time = self.clip.as_ref().map_or(1.0, |c| c.bvh.frame_time);
+        (self.locks.frames(frame_time), self.locks.looping)
     }
 
     /// Stops waiting for the result being generated, and for the one asked for after it.

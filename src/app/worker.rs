@@ -11,6 +11,7 @@ use crate::variations;
 use motif_bvh as bvh;
 use motif_motion::Motion;
 use motif_motion::length::{Length, Unit};
+use motif_motion::locks::{Constraints, Lock, Loop};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -119,9 +120,10 @@ async fn timed_generation(
     frames: usize,
     seed: u64,
     structure: usize,
+    constraints: &Constraints,
 ) -> Result<(Motion, f64), String> {
     let start = dom::now_ms();
-    let motion = model.generate(compute, frames, seed, structure).await?;
+    let motion = model.generate(compute, frames, seed, structure, constraints).await?;
     Ok((motion, dom::now_ms() - start))
 }
 
@@ -168,13 +170,17 @@ fn handle(state: &Shared, id: Id, request: Request) {
                 cancel.set(true);
             }
         }
-        Request::Generate { model, frames, seed, structure } => {
+        Request::Generate { model, frames, seed, structure, locks, looping } => {
             let model = match held(state, model) {
                 Ok(model) => model,
                 Err(message) => return fail(id, message),
             };
+            let constraints = Constraints {
+                locks: locks.into_iter().map(|(start, end)| Lock { frames: start..end, at: None }).collect(),
+                looping: looping.then_some(Loop::Tile),
+            };
             spawn_local(async move {
-                match timed_generation(&model, frames, seed, structure).await {
+                match timed_generation(&model, frames, seed, structure, &constraints).await {
                     Ok((motion, millis)) => {
                         answer(id, Reply::Generated { bvh: bvh::write(&motion.to_bvh()), seed, structure, millis })
                     }
@@ -191,10 +197,12 @@ fn handle(state: &Shared, id: Id, request: Request) {
             };
             spawn_local(async move {
                 let gan = match gan {
-                    Some((model, structure)) => match timed_generation(&model, frames, seed, structure).await {
-                        Ok(generated) => Some(generated),
-                        Err(error) => return fail(id, format!("the GAN's row: {error}")),
-                    },
+                    Some((model, structure)) => {
+                        match timed_generation(&model, frames, seed, structure, &Constraints::default()).await {
+                            Ok(generated) => Some(generated),
+                            Err(error) => return fail(id, format!("the GAN's row: {error}")),
+                        }
+                    }
                     None => None,
                 };
                 answer(id, Reply::Compared { frames, rows: compare::run(&original, frames, seed, gan) });
@@ -209,7 +217,8 @@ fn handle(state: &Shared, id: Id, request: Request) {
             spawn_local(async move {
                 let mut made = Vec::with_capacity(seeds.len());
                 for seed in seeds {
-                    let (motion, millis) = match timed_generation(&model, frames, seed, structure).await {
+                    let (motion, millis) = match timed_generation(&model, frames, seed, structure, &Constraints::default()).await
+                    {
                         Ok(generated) => generated,
                         Err(message) => return fail(id, format!("variation with seed {seed}: {message}")),
                     };

@@ -2,13 +2,14 @@
 //! at a new length; `--method` picks a training-free method instead.
 
 use super::eval::read_motion;
-use super::{Failure, Length};
+use super::{ConstraintArgs, Failure, Length};
 use burn::prelude::Device;
 use clap::ValueEnum;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
 use motif_methods::Method;
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
+use motif_motion::locks::Constraints;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -34,6 +35,8 @@ pub struct Args {
     pub method: ResizeMethod,
     #[command(flatten)]
     pub gan: GanArgs,
+    #[command(flatten)]
+    pub constraints: ConstraintArgs,
     /// Output BVH file.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -99,28 +102,69 @@ fn parse_preset(name: &str) -> Result<Preset, String> {
 pub fn run(args: Args) -> Result<(), Failure> {
     let motion = read_motion(&args.input)?;
     let frames = args.length.frames_for(&motion)?;
+    let constraints = args.constraints.resolve(&motion);
+    if let ResizeMethod::Other(method) = args.method
+        && method != Method::Match
+        && !constraints.is_empty()
+    {
+        return Err(Failure(format!("motif: --lock and --loop work with --method gan or match, not {}", method.name())));
+    }
     if let Some(count) = args.variations {
         let count = count.unwrap_or(crate::variations::DEFAULT_COUNT);
-        return super::variations::run(&motion, frames, count, &args);
+        return super::variations::run(&motion, frames, count, &args, &constraints);
     }
     let out = match args.method {
-        ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan)?,
-        ResizeMethod::Other(method) => motif_methods::run(method, &motion, frames, args.gan.seed),
+        ResizeMethod::Gan => gan_resize(&motion, frames, &args.gan, &constraints)?,
+        ResizeMethod::Other(method) => other_resize(method, &motion, frames, args.gan.seed, &constraints)?,
     };
     let text = motif_bvh::write(&out.to_bvh());
     std::fs::write(&args.output, text).map_err(|e| Failure::io(&args.output, e))
 }
 
-/// Trains (or loads) a model for `motion` and generates `frames` frames with it.
-pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs) -> Result<Motion, Failure> {
-    let (model, device) = gan_model(motion, frames, args)?;
-    gan_generate(&model, &device, frames, args.seed, args)
+/// A lock or loop the engines refused, as one line.
+fn constraint_failure(why: String) -> Failure {
+    Failure(format!("motif: {why}"))
 }
 
-/// `frames` frames from `model` with `seed` and the other generation options of `args`.
-pub fn gan_generate(model: &Model, device: &Device, frames: usize, seed: u64, args: &GanArgs) -> Result<Motion, Failure> {
+/// Trains (or loads) a model for `motion` and generates `frames` frames with it, keeping
+/// `constraints` (checked before training).
+pub fn gan_resize(motion: &Motion, frames: usize, args: &GanArgs, constraints: &Constraints) -> Result<Motion, Failure> {
+    constraints.place(motion.frames(), frames).map_err(constraint_failure)?;
+    let (model, device) = gan_model(motion, frames, args)?;
+    gan_generate(&model, &device, frames, args.seed, args, (motion, constraints))
+}
+
+/// `frames` frames from `model` with `seed` and the other generation options of `args`, keeping
+/// the constraints on the clip `motion`.
+pub fn gan_generate(
+    model: &Model,
+    device: &Device,
+    frames: usize,
+    seed: u64,
+    args: &GanArgs,
+    (motion, constraints): (&Motion, &Constraints),
+) -> Result<Motion, Failure> {
     let options = GenerateOptions { seed, keep_structure: args.keep_structure, ..GenerateOptions::default() };
-    model.generate(device, frames, &options).map_err(Failure)
+    if constraints.is_empty() {
+        return model.generate(device, frames, &options).map_err(Failure);
+    }
+    model.generate_constrained(device, frames, &options, motion, constraints).map_err(constraint_failure)
+}
+
+/// A training-free method's result, keeping the constraints where it can (matching).
+pub fn other_resize(
+    method: Method,
+    motion: &Motion,
+    frames: usize,
+    seed: u64,
+    constraints: &Constraints,
+) -> Result<Motion, Failure> {
+    match method {
+        Method::Match => {
+            motif_methods::motion_matching_constrained(motion, frames, seed, constraints).map_err(constraint_failure)
+        }
+        method => Ok(motif_methods::run(method, motion, frames, seed)),
+    }
 }
 
 /// Trains (or loads, and saves where asked) a model for `motion` that can generate `frames`
@@ -166,7 +210,12 @@ fn too_big(why: String) -> Failure {
 }
 
 /// `output`: the frames to generate after, and the GPU's buffer limit if there is one.
-fn train(motion: &Motion, output: (usize, Option<motif_gan::fit::Limit>), args: &GanArgs, device: &Device) -> Result<Model, Failure> {
+fn train(
+    motion: &Motion,
+    output: (usize, Option<motif_gan::fit::Limit>),
+    args: &GanArgs,
+    device: &Device,
+) -> Result<Model, Failure> {
     if let Some(unknown) = args.feet.iter().flatten().find(|name| motion.skeleton.find(name).is_none()) {
         return Err(Failure::flag("feet", format!("the clip has no joint named {unknown:?} (see motif inspect)")));
     }

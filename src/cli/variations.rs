@@ -2,22 +2,23 @@
 //! model), written as OUT-1.bvh … OUT-N.bvh, and a table of each one's metrics to pick from.
 
 use super::Failure;
-use super::resize::{Args, ResizeMethod, gan_generate, gan_model};
+use super::resize::{Args, ResizeMethod, gan_generate, gan_model, other_resize};
 use crate::variations::{ms_per_thousand_frames, seeds};
 use motif_metrics::{Metrics, evaluate, inter_sample_diversity};
 use motif_motion::Motion;
+use motif_motion::locks::Constraints;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-pub fn run(original: &Motion, frames: usize, count: usize, args: &Args) -> Result<(), Failure> {
+pub fn run(original: &Motion, frames: usize, count: usize, args: &Args, constraints: &Constraints) -> Result<(), Failure> {
     // Refused before anything trains.
     let seeds = seeds(args.gan.seed, count).map_err(|why| Failure::flag("variations", why))?;
     let mut make: Box<dyn FnMut(u64) -> Result<Motion, Failure>> = match args.method {
         ResizeMethod::Gan => {
             let (model, device) = gan_model(original, frames, &args.gan)?;
-            Box::new(move |seed| gan_generate(&model, &device, frames, seed, &args.gan))
+            Box::new(move |seed| gan_generate(&model, &device, frames, seed, &args.gan, (original, constraints)))
         }
-        ResizeMethod::Other(method) => Box::new(move |seed| Ok(motif_methods::run(method, original, frames, seed))),
+        ResizeMethod::Other(method) => Box::new(move |seed| other_resize(method, original, frames, seed, constraints)),
     };
     println!("| file | seed | ms | ms / 1000 frames | {} |", Metrics::COLUMNS.map(|c| c.label).join(" | "));
     println!("|---|---:|---:|---:|{}", "---:|".repeat(Metrics::COLUMNS.len()));
