@@ -74,6 +74,7 @@ pub fn control(app: &App, ctx: &Context<App>) -> Html {
     };
     let onadd = link.callback(move |_: MouseEvent| Msg::Lock(Edit::Add(value("lock-start"), value("lock-end"))));
     let onloop = link.callback(|e: Event| Msg::Lock(Edit::Loop(e.target_unchecked_into::<HtmlInputElement>().checked())));
+    let selected = selection_seconds(app);
     let locks = &app.locks;
     html! {
         <div id="locks">
@@ -82,6 +83,10 @@ pub fn control(app: &App, ctx: &Context<App>) -> Html {
                 <input type="number" id="lock-start" min="0" step="0.1" placeholder="from s" aria-label="Lock from (seconds)"/>
                 <input type="number" id="lock-end" min="0" step="0.1" placeholder="to s" aria-label="Lock to (seconds)"/>
                 <button id="add-lock" onclick={onadd}>{"Add lock"}</button>
+                if let Some((start, end)) = selected {
+                    <button id="lock-selection" title="Lock the range selected on the timeline"
+                        onclick={link.callback(move |_| Msg::Lock(Edit::Add(start, end)))}>{"Lock selection"}</button>
+                }
                 <label class="inline" title="The result's last frame flows into its first">
                     <input type="checkbox" id="loop-result" checked={locks.looping} onchange={onloop}/>{" Loop"}
                 </label>
@@ -100,6 +105,16 @@ pub fn control(app: &App, ctx: &Context<App>) -> Html {
             </ul>
         </div>
     }
+}
+
+/// The range selected on the timeline in seconds from the first frame the engines train on (a
+/// leading T-pose reference frame is not one).
+fn selection_seconds(app: &App) -> Option<(f64, f64)> {
+    let (selection, clip) = (app.selection?, app.clip.as_ref()?);
+    let reference = clip.motion.frames() - clip.performance_frames;
+    let second = |frame: usize| frame.saturating_sub(reference) as f64 * clip.bvh.frame_time;
+    let (start, end) = (second(selection.start), second(selection.end));
+    (end > start).then_some((start, end))
 }
 
 /// The locked ranges as marks under the timeline, which spans `play_time` seconds (SVG: the page's

@@ -320,3 +320,16 @@ export async function threeErrors(browser, { glb, bvh, csv }, conversion) {
   const toGltf = ([x, y, z]) => (zUp ? [x * metres, z * metres, -y * metres] : [x * metres, y * metres, z * metres]);
   return { glb: maxDistance(seen.glb, want) / height, bvh: maxDistance(seen.bvh, want, toGltf) / height, frames, joints };
 }
+
+/** Drags on `selector` from `from` to `to` (shares of its width), at mid-height. */
+export async function drag(page, selector, from, to) {
+  const box = await page.locator(selector).boundingBox();
+  const y = box.y + box.height / 2;
+  await page.mouse.move(box.x + box.width * from, y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * to, y, { steps: 8 });
+  await page.mouse.up();
+}
+
+export const selection = (page) => page.$eval('#timeline', (t) => (t.dataset.start === undefined ? null
+  : { start: Number(t.dataset.start), end: Number(t.dataset.end), frames: Number(t.dataset.frames) }));

@@ -7,6 +7,7 @@ import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
 import {
   CLIP, SHARED_BVH, haveShared, launch, openPage, screenshot, servers, dropFile, readShared, train, generate, download, motifBinary,
+  drag, selection,
 } from './common.mjs';
 
 const skip = !haveShared && `../shared/bvh/${CLIP} absent: skipped`;
@@ -51,5 +52,13 @@ test('a locked range and the loop switch shape the generated result', { skip }, 
 
   await page.click('.remove-lock');
   assert.equal(await page.$('#lock-strip'), null, 'removed from the timeline too');
+
+  // A range dragged on the timeline becomes a lock in one click, in the clip's seconds.
+  assert.equal(await page.$('#lock-selection'), null, 'nothing selected: no button');
+  await drag(page, '#timeline', 0.2, 0.6);
+  const { start, end } = await selection(page);
+  await page.click('#lock-selection');
+  const shown = (frame) => (frame * 0.033333).toFixed(2);
+  assert.equal(await page.textContent('#lock-list li'), `${shown(start)} s – ${shown(end)} s ×`);
   assert.deepEqual(page.errors, []);
 });

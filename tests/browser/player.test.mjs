@@ -4,7 +4,7 @@
 // which the viewer writes on every new frame.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { PLANTED, TRACK, colourPixels, launch, openPage, screenshot, servers, train } from './common.mjs';
+import { PLANTED, TRACK, colourPixels, drag, launch, openPage, screenshot, selection, servers, train } from './common.mjs';
 
 let srv, browser;
 before(async () => { srv = await servers(); browser = await launch({ webgpu: false }); });
@@ -53,19 +53,6 @@ function watch(page, ms) {
     }, ms);
   }), ms);
 }
-
-/** Drags on `selector` from `from` to `to` (shares of its width), at mid-height. */
-async function drag(page, selector, from, to) {
-  const box = await page.locator(selector).boundingBox();
-  const y = box.y + box.height / 2;
-  await page.mouse.move(box.x + box.width * from, y);
-  await page.mouse.down();
-  await page.mouse.move(box.x + box.width * to, y, { steps: 8 });
-  await page.mouse.up();
-}
-
-const selection = (page) => page.$eval('#timeline', (t) => (t.dataset.start === undefined ? null
-  : { start: Number(t.dataset.start), end: Number(t.dataset.end), frames: Number(t.dataset.frames) }));
 
 test('speed changes how fast the frames advance, from the menu and the shortcuts', async () => {
   const page = await open('demo');
