@@ -7,6 +7,16 @@ use super::rng::{Draws, Rng};
 use super::train::{Upsampler, residual, scaled};
 use burn::prelude::*;
 
+/// One level of the pyramid as it generates, `frames × channels` features (un-normalised).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelFeatures {
+    pub frames: usize,
+    /// The standard deviation of the noise this level's generator gets.
+    pub amplitude: f32,
+    pub reconstruction: Vec<f32>,
+    pub sample: Vec<f32>,
+}
+
 impl Gan {
     /// `frames × channels` features (un-normalised) for an output of `frames` frames.
     ///
@@ -39,17 +49,39 @@ impl Gan {
         let targets = pyramid::target_lengths(&self.lengths, run);
         let mut rng = Rng::new(seed);
         let noise = scaled(&rng.noise_map(self.channels, targets[start]), self.amplitudes[start]);
-        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng)).await?;
+        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng), None).await?;
         Ok(out[margin * self.channels..(margin + frames) * self.channels].to_vec())
     }
 
     /// The pyramid's reconstruction of the original from the fixed noise map z*.
     pub async fn reconstruct_features(&self, device: &Device) -> Result<Vec<f32>, String> {
-        self.synthesise(device, &self.lengths, 0, &self.z_star, None).await
+        self.synthesise(device, &self.lengths, 0, &self.z_star, None, None).await
+    }
+
+    /// Every trained level's reconstruction of the original (from z*) and a sample from fresh
+    /// noise (`seed`), as that level outputs them: the pyramid view. Both at the pyramid's own
+    /// lengths (no end margins), so level `k` has `lengths[k]` frames.
+    pub async fn level_features(&self, device: &Device, seed: u64) -> Result<Vec<LevelFeatures>, String> {
+        let mut reconstructions = Vec::new();
+        self.synthesise(device, &self.lengths, 0, &self.z_star, None, Some(&mut reconstructions)).await?;
+        let mut rng = Rng::new(seed);
+        let noise = scaled(&rng.noise_map(self.channels, self.lengths[0]), self.amplitudes[0]);
+        let mut samples = Vec::new();
+        self.synthesise(device, &self.lengths, 0, &noise, Some(&mut rng), Some(&mut samples)).await?;
+        let levels = reconstructions.into_iter().zip(samples).enumerate();
+        Ok(levels
+            .map(|(level, (reconstruction, sample))| LevelFeatures {
+                frames: self.lengths[level],
+                amplitude: self.amplitudes[level],
+                reconstruction,
+                sample,
+            })
+            .collect())
     }
 
     /// `noise` is the first level's input; `fine` draws the noise of the levels above `start`;
-    /// `None` gives them zeros (the reconstruction's noise).
+    /// `None` gives them zeros (the reconstruction's noise). `levels`, when given, receives each
+    /// trained level's output from `start` on (un-normalised, frame-major).
     async fn synthesise(
         &self,
         device: &Device,
@@ -57,6 +89,7 @@ impl Gan {
         start: usize,
         noise: &[f32],
         mut fine: Option<&mut Rng>,
+        mut levels: Option<&mut Vec<Vec<f32>>>,
     ) -> Result<Vec<f32>, String> {
         let trained = self.generators.len();
         let c = self.channels;
@@ -69,6 +102,7 @@ impl Gan {
             let prev = pyramid::resample(&coarse, c, self.lengths[start - 1], targets[start]);
             residual(&self.generator(start, device), noise, Some(upload(&prev, c, targets[start], device)))
         };
+        self.capture(levels.as_deref_mut(), &x, targets[start]).await?;
         for level in start + 1..trained {
             let prev = Upsampler::new(targets[level - 1], targets[level], device).apply(x);
             let noise = match fine.as_deref_mut() {
@@ -78,6 +112,7 @@ impl Gan {
                 None => Tensor::zeros(prev.dims(), device),
             };
             x = residual(&self.generator(level, device), noise, Some(prev));
+            self.capture(levels.as_deref_mut(), &x, targets[level]).await?;
         }
         let mut out = read_async(x).await?;
         let reached = targets[trained - 1];
@@ -85,6 +120,15 @@ impl Gan {
             out = pyramid::resample(&out, c, reached, frames);
         }
         Ok(self.norm.invert(&pyramid::to_frame_major(&out, frames, c)))
+    }
+
+    /// Appends one level's output `x` of `frames` frames to `levels`, when asked for.
+    async fn capture(&self, levels: Option<&mut Vec<Vec<f32>>>, x: &Tensor<3>, frames: usize) -> Result<(), String> {
+        if let Some(levels) = levels {
+            let out = read_async(x.clone()).await?;
+            levels.push(self.norm.invert(&pyramid::to_frame_major(&out, frames, self.channels)));
+        }
+        Ok(())
     }
 }
 

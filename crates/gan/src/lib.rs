@@ -44,5 +44,5 @@ pub mod train;
 
 pub use config::{Config, Preset, ReconstructionNoise, Scaling};
 pub use model::Gan;
-pub use motion_model::{GenerateOptions, Model, Prepared};
+pub use motion_model::{GenerateOptions, LevelMotion, Model, Prepared};
 pub use train::{Losses, Progress, TrainData, TrainError, Trainer};

@@ -156,6 +156,18 @@ impl Model {
     }
 }
 
+/// One level of the pyramid as motions ([`Model::levels_async`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelMotion {
+    pub frames: usize,
+    /// Seconds per frame at this level.
+    pub frame_time: f64,
+    /// The standard deviation of the noise this level's generator gets (normalised units).
+    pub amplitude: f32,
+    pub reconstruction: Motion,
+    pub sample: Motion,
+}
+
 /// Choices for [`Model::generate_async`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct GenerateOptions {
@@ -226,6 +238,34 @@ impl Model {
     pub async fn reconstruct_async(&self, device: &Device) -> Result<Motion, String> {
         let data = self.gan.reconstruct_features(device).await?;
         Ok(self.at_input_rate(self.features.decode(&data, self.gan.frames()), self.input_frames()))
+    }
+
+    /// Each trained level, coarsest first, as that level plays: its reconstruction of the clip and
+    /// a sample from fresh noise (`seed`), decoded straight from the network (no drift control,
+    /// no foot fix) at the level's own length and frame rate (every level spans the clip's
+    /// duration).
+    pub async fn levels_async(&self, device: &Device, seed: u64) -> Result<Vec<LevelMotion>, String> {
+        let finest = self.gan.frames();
+        let duration = (finest - 1) as f64 * self.features.template.frame_time;
+        let levels = self.gan.level_features(device, seed).await?;
+        let level_motion = |data: &[f32], frames: usize, frame_time: f64| {
+            let mut motion = self.features.decode(data, frames);
+            motion.frame_time = frame_time;
+            motion
+        };
+        Ok(levels
+            .into_iter()
+            .map(|level| {
+                let frame_time = duration / (level.frames.max(2) - 1) as f64;
+                LevelMotion {
+                    frames: level.frames,
+                    frame_time,
+                    amplitude: level.amplitude,
+                    reconstruction: level_motion(&level.reconstruction, level.frames, frame_time),
+                    sample: level_motion(&level.sample, level.frames, frame_time),
+                }
+            })
+            .collect())
     }
 
     /// A working-rate motion brought to `frames` frames at the input's rate.
@@ -423,6 +463,35 @@ mod tests {
         let mut newer = bytes.clone();
         newer[8] = 99;
         assert_eq!(Model::from_bytes(&newer), Err(ModelError::Version { found: 99, expected: VERSION }));
+    }
+
+    #[test]
+    fn every_level_plays_at_its_own_length_and_the_finest_is_the_reconstruction() {
+        let device = Device::flex();
+        let input = walk(48);
+        let model = trained(&input, &device);
+        let levels = pollster::block_on(model.levels_async(&device, 5)).unwrap();
+        let trained = model.gan.generators.len();
+        assert!(trained > 1, "a pyramid of {trained} levels");
+        let frames: Vec<usize> = levels.iter().map(|l| l.frames).collect();
+        assert_eq!(frames, model.gan.lengths[..trained]);
+        let duration = (input.frames() - 1) as f64 * input.frame_time;
+        for level in &levels {
+            assert_eq!((level.reconstruction.frames(), level.sample.frames()), (level.frames, level.frames));
+            assert!((level.frame_time * (level.frames - 1) as f64 - duration).abs() < 1e-9, "every level spans the clip");
+            assert_eq!(level.reconstruction.frame_time, level.frame_time);
+            assert_ne!(level.reconstruction, level.sample, "fresh noise gives another motion");
+        }
+        let amplitudes: Vec<f32> = levels.iter().map(|l| l.amplitude).collect();
+        assert_eq!(amplitudes, model.gan.amplitudes[..trained]);
+        let finest = levels.last().unwrap();
+        let reconstruction = pollster::block_on(model.reconstruct_async(&device)).unwrap();
+        assert_eq!(
+            (&finest.reconstruction.rotations, &finest.reconstruction.translations),
+            (&reconstruction.rotations, &reconstruction.translations)
+        );
+        assert!((finest.frame_time - reconstruction.frame_time).abs() < 1e-12);
+        assert_eq!(levels, pollster::block_on(model.levels_async(&device, 5)).unwrap(), "the same seed, the same sample");
     }
 
     /// At most 1.25× the original's skate on every leg; the original's is ≈ 0 (1e-6 heights/s),
