@@ -100,6 +100,11 @@ impl TrainedModel {
         self.0.generate_async(&compute.device, frames, &options).await
     }
 
+    /// Every trained level's reconstruction and a sample from `seed`, at each level's rate.
+    pub async fn pyramid(&self, compute: &Compute, seed: u64) -> Result<Vec<gan::LevelMotion>, String> {
+        self.0.levels_async(&compute.device, seed).await
+    }
+
     /// The contact joints it was trained with, where they were chosen rather than found.
     pub fn feet(&self) -> Option<Vec<String>> {
         self.0.options.feet.clone()

@@ -15,6 +15,7 @@ mod engine;
 mod length;
 mod panels;
 mod plot;
+mod pyramid;
 mod selection;
 mod share;
 mod stage;
@@ -80,6 +81,8 @@ pub enum Msg {
     VariationCount(usize),
     PickVariation(usize),
     CloseVariations,
+    Pyramid,
+    ClosePyramid,
     /// What the browser keeps for the clip whose key is given (`store`).
     Shelf(String, Result<Option<store::Kept>, String>),
     /// The model of the clip whose key is given was kept, or why not.
@@ -147,6 +150,8 @@ pub struct App {
     /// The variations shown as a crowd, and how many the next request asks for.
     crowd: Option<crowd::Crowd>,
     variation_count: usize,
+    /// Every level's reconstruction and sample, shown in the viewer.
+    pyramid: Option<pyramid::Pyramid>,
     /// The clip's model kept in the browser from an earlier visit, or why none is kept.
     shelf: store::Shelf,
     /// A share link being reproduced: train and generate once the clip and device are ready.
@@ -198,6 +203,7 @@ impl Component for App {
             compare: None,
             crowd: None,
             variation_count: crate::variations::DEFAULT_COUNT,
+            pyramid: None,
             shelf: store::Shelf::Unknown,
             pending: None,
             selection: None,
@@ -366,6 +372,11 @@ impl Component for App {
                 self.forget_variations();
                 self.show(false);
             }
+            Msg::Pyramid => self.start_pyramid(),
+            Msg::ClosePyramid => {
+                self.forget_pyramid();
+                self.show(false);
+            }
             Msg::Shelf(key, kept) if self.clip_key().as_ref() == Some(&key) => {
                 self.shelf = match kept {
                     Ok(Some(kept)) => store::Shelf::Offered(kept),
@@ -426,6 +437,7 @@ impl Component for App {
                         { store::panel(self, ctx) }
                         { panels::result(self, ctx) }
                         { crowd::panel(self, ctx) }
+                        { pyramid::panel(self, ctx) }
                         { compare::panel(self, ctx) }
                         { panels::how_it_works() }
                         { panels::shortcuts() }
@@ -574,6 +586,18 @@ impl App {
                     Ok(crowd) => {
                         self.crowd = Some(crowd);
                         self.compare = None;
+                        self.pyramid = None;
+                    }
+                    Err(error) => self.error = Some(error),
+                }
+                self.show(false);
+            }
+            Reply::Levels { seed, levels } => {
+                match pyramid::Pyramid::from_reply(seed, levels) {
+                    Ok(pyramid) => {
+                        self.pyramid = Some(pyramid);
+                        self.compare = None;
+                        self.crowd = None;
                     }
                     Err(error) => self.error = Some(error),
                 }
@@ -591,6 +615,7 @@ impl App {
         self.training = Training::Trained { levels, note };
         self.pending = None;
         self.forget_variations();
+        self.forget_pyramid();
         // A result still coming from the model before is not this model's.
         self.forget_generation();
         self.generate();
@@ -609,7 +634,7 @@ impl App {
                 self.generate_again = false;
                 self.error = Some(message);
             }
-            Job::Start | Job::Compare | Job::Variations => self.error = Some(message),
+            Job::Start | Job::Compare | Job::Variations | Job::Pyramid => self.error = Some(message),
         }
     }
 
@@ -646,6 +671,8 @@ impl App {
             tracks.extend(outcome.rows.iter().map(|row| Track::from_motion(&row.label, &row.motion, feet)));
         } else if let Some(crowd) = &self.crowd {
             tracks.extend(crowd.tracks(feet));
+        } else if let Some(pyramid) = &self.pyramid {
+            tracks.extend(pyramid.tracks(feet));
         } else if let Some(result) = &self.result {
             tracks.push(Track::from_motion(&format!("result, seed {}", result.seed), &result.motion, feet));
         }
@@ -659,6 +686,7 @@ impl App {
         self.waiting.forget(Job::Model);
         self.waiting.forget(Job::Compare);
         self.forget_variations();
+        self.forget_pyramid();
         self.forget_generation();
         self.model = None;
         self.offered = None;
@@ -697,6 +725,7 @@ impl App {
         self.result = None;
         self.compare = None;
         self.forget_variations();
+        self.forget_pyramid();
         self.show(false);
     }
 
@@ -773,6 +802,23 @@ impl App {
     fn forget_variations(&mut self) {
         self.waiting.forget(Job::Variations);
         self.crowd = None;
+    }
+
+    pub fn building_pyramid(&self) -> bool {
+        self.waiting.is_waiting(Job::Pyramid)
+    }
+
+    /// Asks for every level's reconstruction and a sample with the Result panel's seed.
+    fn start_pyramid(&mut self) {
+        let model = self.model.as_ref().and_then(|m| m.id);
+        let (Training::Trained { .. }, Some(model), false) = (&self.training, model, self.building_pyramid()) else { return };
+        self.send(Job::Pyramid, Request::Pyramid { model, seed: self.seed });
+    }
+
+    /// Drops the pyramid shown, and the one coming: they came from another model or clip.
+    fn forget_pyramid(&mut self) {
+        self.waiting.forget(Job::Pyramid);
+        self.pyramid = None;
     }
 
     /// `<input>-<frames>f-seed<seed>.bvh`.

@@ -6,7 +6,7 @@
 use super::compute::{self, Compute};
 use super::engine::TrainedModel;
 use super::{compare, dom, train};
-use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, Variation, js};
+use crate::protocol::{FromWorker, Id, Level, Reply, Request, ToWorker, Variation, js};
 use crate::variations;
 use motif_bvh as bvh;
 use motif_motion::Motion;
@@ -211,6 +211,31 @@ fn handle(state: &Shared, id: Id, request: Request) {
                     dom::yield_now().await;
                 }
                 answer(id, Reply::Varied { frames, structure, variations: made });
+            });
+        }
+        Request::Pyramid { model, seed } => {
+            let (model, compute) = match held(state, model) {
+                Ok(model) => model,
+                Err(message) => return fail(id, message),
+            };
+            spawn_local(async move {
+                let text = |motion: &Motion| bvh::write(&motion.to_bvh());
+                match model.pyramid(&compute, seed).await {
+                    Ok(levels) => {
+                        let levels = levels
+                            .iter()
+                            .map(|level| Level {
+                                frames: level.frames,
+                                fps: 1.0 / level.frame_time,
+                                amplitude: level.amplitude,
+                                reconstruction: text(&level.reconstruction),
+                                sample: text(&level.sample),
+                            })
+                            .collect();
+                        answer(id, Reply::Levels { seed, levels });
+                    }
+                    Err(message) => fail(id, format!("the pyramid: {message}")),
+                }
             });
         }
         Request::LoadModel { bytes, name, bvh } => match clip(&bvh).and_then(|motion| TrainedModel::load(&bytes, &motion)) {

@@ -14,8 +14,8 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Display;
 
 /// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`;
-/// 3: `Variations`, and Compare's GAN row generated in the engine from the model).
-pub const VERSION: u32 = 3;
+/// 3: `Variations`, and Compare's GAN row generated in the engine from the model; 4: `Pyramid`).
+pub const VERSION: u32 = 4;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -83,6 +83,13 @@ pub enum Request {
         count: usize,
         structure: usize,
     },
+    /// Every trained level of the model `model`: its reconstruction and a sample with `seed`
+    /// (answered by `Levels`).
+    Pyramid {
+        model: Id,
+        #[serde(with = "exact")]
+        seed: u64,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -127,6 +134,12 @@ pub enum Reply {
         frames: usize,
         structure: usize,
         variations: Vec<Variation>,
+    },
+    /// The pyramid, coarsest level first.
+    Levels {
+        #[serde(with = "exact")]
+        seed: u64,
+        levels: Vec<Level>,
     },
     /// The request could not be done, or read: a sentence for the page.
     Failed {
@@ -189,6 +202,19 @@ pub struct Variation {
     pub millis: f64,
     /// `Metrics::values`, as in `CompareRow`.
     pub metrics: [Option<f64>; motif_metrics::COLUMN_COUNT],
+}
+
+/// One level of `Levels`, as the network outputs it there (no drift control, no foot fix).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Level {
+    pub frames: usize,
+    pub fps: f64,
+    /// The standard deviation of the noise the level's generator gets (normalised units).
+    pub amplitude: f32,
+    /// BVH text of the level's reconstruction of the clip, at its frame rate.
+    pub reconstruction: String,
+    /// BVH text of a sample from fresh noise, at its frame rate.
+    pub sample: String,
 }
 
 impl ToWorker {
@@ -327,6 +353,7 @@ mod tests {
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(GanRow { model: 2, structure: 1 }) },
             Request::Variations { model: 2, bvh: "HIERARCHY".into(), frames: 9, seed: u64::MAX, count: 9, structure: 0 },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: None },
+            Request::Pyramid { model: 2, seed: 1 << 60 },
         ];
         for (id, request) in (1..).zip(requests) {
             let message = ToWorker::new(id, request);
@@ -345,6 +372,16 @@ mod tests {
                 frames: 9,
                 structure: 1,
                 variations: vec![Variation { bvh: "HIERARCHY".into(), seed: 1 << 60, millis: 2.5, metrics: [Some(0.5); 9] }],
+            },
+            Reply::Levels {
+                seed: 7,
+                levels: vec![Level {
+                    frames: 12,
+                    fps: 7.5,
+                    amplitude: 0.1,
+                    reconstruction: "HIERARCHY".into(),
+                    sample: "HIERARCHY".into(),
+                }],
             },
             Reply::Failed { message: "no".into() },
             Reply::Crashed { message: "panicked".into() },

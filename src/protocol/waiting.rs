@@ -14,6 +14,7 @@ pub enum Job {
     Generate,
     Compare,
     Variations,
+    Pyramid,
 }
 
 #[derive(Debug, Default)]
@@ -143,6 +144,20 @@ mod tests {
         waiting.forget(Job::Variations);
         assert_eq!(waiting.sort(FromWorker::answer(again, varied)), Incoming::Stale);
         assert_eq!(waiting.id(Job::Generate), Some(generate));
+    }
+
+    #[test]
+    fn the_pyramid_is_waited_for_apart_from_the_crowd() {
+        let mut waiting = Waiting::default();
+        let crowd = waiting.send(Job::Variations);
+        let first = waiting.send(Job::Pyramid);
+        let second = waiting.send(Job::Pyramid);
+        let levels = Reply::Levels { seed: 3, levels: Vec::new() };
+        assert_eq!(waiting.sort(FromWorker::answer(first, levels.clone())), Incoming::Stale, "asked again: the first is dropped");
+        let answer = Incoming::Answer { job: Job::Pyramid, id: second, reply: levels.clone() };
+        assert_eq!(waiting.sort(FromWorker::answer(second, levels)), answer);
+        assert!(!waiting.is_waiting(Job::Pyramid));
+        assert_eq!(waiting.id(Job::Variations), Some(crowd), "the pyramid leaves the crowd coming");
     }
 
     #[test]
