@@ -45,16 +45,19 @@ impl Pyramid {
         Ok(Pyramid { seed, levels })
     }
 
-    /// Two tracks per level, coarsest first: its reconstruction, then its sample.
+    /// The reconstructions coarsest first, then the samples: after the original they fill the
+    /// viewer's two rows as "reconstructions" above and "samples" below.
     pub fn tracks(&self, feet: &[usize]) -> Vec<Track> {
-        let tracks = self.levels.iter().enumerate().flat_map(|(k, level)| {
-            let head = format!("level {k}: {} f, {:.1} fps", level.frames, level.fps);
-            [
-                Track::from_motion(&format!("{head}\nreconstruction"), &level.reconstruction, feet),
-                Track::from_motion(&format!("{head}\nsample, seed {}", self.seed), &level.sample, feet),
-            ]
+        // Three short lines, to fit a small viewport (the viewer stacks a label's lines).
+        let head = |k: usize, level: &Shown| format!("level {k}\n{} f, {:.1} fps", level.frames, level.fps);
+        let reconstructions =
+            self.levels.iter().enumerate().map(|(k, level)| {
+                Track::from_motion(&format!("{}\nreconstruction", head(k, level)), &level.reconstruction, feet)
+            });
+        let samples = self.levels.iter().enumerate().map(|(k, level)| {
+            Track::from_motion(&format!("{}\nsample, seed {}", head(k, level), self.seed), &level.sample, feet)
         });
-        tracks.collect()
+        reconstructions.chain(samples).collect()
     }
 }
 

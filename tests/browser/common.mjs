@@ -63,6 +63,23 @@ export async function screenshot(page, name) {
   await page.screenshot({ path: join(ARTIFACTS, `${name}.png`) });
 }
 
+/** The servers, a WebGPU browser and a page on the shared clip from a ?clip= link (so results can
+ * be shared), trained with the tiny preset at `frames`: `{ srv, browser, page }`. */
+export async function trainedOnSharedClip(frames) {
+  const srv = await servers();
+  const browser = await launch({ webgpu: true });
+  try {
+    const page = await openPage(browser, `${srv.app}/?clip=${encodeURIComponent(`${srv.app}/bvh/${CLIP}`)}`);
+    await page.waitForFunction((clip) => document.querySelector('#source').textContent.includes(clip), CLIP);
+    await train(page, frames);
+    return { srv, browser, page };
+  } catch (error) {
+    await browser.close();
+    await srv.close();
+    throw error;
+  }
+}
+
 /** Drops `text` as a file named `name` on the page through a real DataTransfer drop event. */
 export async function dropFile(page, name, text) {
   const transfer = await page.evaluateHandle(([name, text]) => {
@@ -169,6 +186,33 @@ export const PLANTED = [[0xe0, 0x56, 0x1b]];
 
 /** Where a canvas screenshot (PNG, base64) has pixels of any of `colours` ([r, g, b] each): how many,
  * their bounding box [x0, y0, x1, y1], and the centre of those near the first found. */
+// Every track colour of the viewer, light and dark themes (viewer.rs).
+const TRACK_COLOURS = [
+  [0x2f, 0x6f, 0xde], [0x8e, 0x3b, 0xd1], [0x1e, 0x8a, 0x4c], [0xc2, 0x41, 0x0c], [0x0e, 0x74, 0x90], [0xa2, 0x1c, 0xaf],
+  [0x6b, 0x9c, 0xff], [0xc0, 0x84, 0xfc], [0x5f, 0xd3, 0x8d], [0xfb, 0x92, 0x3c], [0x38, 0xbd, 0xf8], [0xf4, 0x72, 0xb6],
+];
+
+/** The viewer's viewport cells for `tracks` side by side (view::viewports), in page CSS pixels. */
+export async function viewerCells(page, tracks) {
+  const box = await page.locator('#viewer').boundingBox();
+  const columns = tracks <= 3 ? tracks : Math.ceil(tracks / 2);
+  const rows = Math.ceil(tracks / columns);
+  const [w, h] = [box.width / columns, box.height / rows];
+  return Array.from({ length: tracks }, (_, i) => ({ x: box.x + (i % columns) * w, y: box.y + Math.floor(i / columns) * h, width: w, height: h }));
+}
+
+/** How many pixels of a track colour each of the `tracks` cells holds, below its three label lines
+ * (labels share the colour). */
+export async function figurePixels(page, tracks) {
+  const counts = [];
+  for (const cell of await viewerCells(page, tracks)) {
+    const clip = { x: cell.x + 2, y: cell.y + 60, width: cell.width - 4, height: cell.height - 62 };
+    const png = (await page.screenshot({ clip })).toString('base64');
+    counts.push((await colourPixels(page, png, TRACK_COLOURS)).count);
+  }
+  return counts;
+}
+
 export async function colourPixels(page, png, colours) {
   return page.evaluate(async ([png, colours]) => {
     const image = new Image();

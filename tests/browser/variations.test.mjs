@@ -5,48 +5,19 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
-  CLIP, colourPixels, download, haveShared, inspectFrames, launch, openPage, responsiveness, screenshot, servers, span, train,
+  CLIP, download, figurePixels, haveShared, inspectFrames, openPage, responsiveness, screenshot, span, trainedOnSharedClip,
+  viewerCells,
 } from './common.mjs';
 
 const FRAMES = 90;
 const FIRST_SEED = 20;
 const skip = !haveShared && `../shared/bvh/${CLIP} absent: skipped`;
-// Every track colour of the viewer, light and dark themes (viewer.rs).
-const TRACK_COLOURS = [
-  [0x2f, 0x6f, 0xde], [0x8e, 0x3b, 0xd1], [0x1e, 0x8a, 0x4c], [0xc2, 0x41, 0x0c], [0x0e, 0x74, 0x90], [0xa2, 0x1c, 0xaf],
-  [0x6b, 0x9c, 0xff], [0xc0, 0x84, 0xfc], [0x5f, 0xd3, 0x8d], [0xfb, 0x92, 0x3c], [0x38, 0xbd, 0xf8], [0xf4, 0x72, 0xb6],
-];
 
 let srv, browser, page;
 before(async () => {
-  if (skip) return;
-  srv = await servers();
-  browser = await launch({ webgpu: true });
-  page = await openPage(browser, `${srv.app}/?clip=${encodeURIComponent(`${srv.app}/bvh/${CLIP}`)}`);
-  await page.waitForFunction((clip) => document.querySelector('#source').textContent.includes(clip), CLIP);
-  await train(page, FRAMES);
+  if (!skip) ({ srv, browser, page } = await trainedOnSharedClip(FRAMES));
 });
 after(async () => { await browser?.close(); await srv?.close(); });
-
-/** The viewer's viewport cells for `tracks` side by side (view::viewports), in page CSS pixels. */
-async function cells(tracks) {
-  const box = await page.locator('#viewer').boundingBox();
-  const columns = tracks <= 3 ? tracks : Math.ceil(tracks / 2);
-  const rows = Math.ceil(tracks / columns);
-  const [w, h] = [box.width / columns, box.height / rows];
-  return Array.from({ length: tracks }, (_, i) => ({ x: box.x + (i % columns) * w, y: box.y + Math.floor(i / columns) * h, width: w, height: h }));
-}
-
-/** How many pixels of a track colour each cell holds, below its three label lines (labels share the colour). */
-async function figurePixels(tracks) {
-  const counts = [];
-  for (const cell of await cells(tracks)) {
-    const clip = { x: cell.x + 2, y: cell.y + 60, width: cell.width - 4, height: cell.height - 62 };
-    const png = (await page.screenshot({ clip })).toString('base64');
-    counts.push((await colourPixels(page, png, TRACK_COLOURS)).count);
-  }
-  return counts;
-}
 
 test('Variations draws N figures with their scores; a click on one makes it the result, shared by its seed', { skip }, async () => {
   assert.equal(await page.inputValue('#variation-count'), '9', 'nine by default');
@@ -75,12 +46,12 @@ test('Variations draws N figures with their scores; a click on one makes it the 
 
   // The original and nine variations, one figure each, side by side.
   await page.waitForTimeout(200); // the next animation frame draws the crowd
-  const counts = await figurePixels(10);
+  const counts = await figurePixels(page, 10);
   await screenshot(page, 'variations');
   assert.ok(counts.every((n) => n > 20), `a figure in each of the 10 viewports: ${counts}`);
 
   // A click on the fourth figure (the third variation) makes it the result.
-  const cell = (await cells(10))[3];
+  const cell = (await viewerCells(page, 10))[3];
   await page.mouse.click(cell.x + cell.width / 2, cell.y + cell.height / 2);
   const picked = FIRST_SEED + 2;
   await page.waitForFunction((s) => document.querySelector('#result-info')?.textContent.includes(`seed ${s},`), picked);
