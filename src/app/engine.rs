@@ -113,6 +113,11 @@ impl TrainedModel {
         self.model.generate_constrained_async(&compute.device, frames, &options, &self.clip, constraints).await
     }
 
+    /// Every trained level's reconstruction and a sample from `seed`, at each level's rate.
+    pub async fn pyramid(&self, compute: &Compute, seed: u64) -> Result<Vec<gan::LevelMotion>, String> {
+        self.0.levels_async(&compute.device, seed).await
+    }
+
     /// The contact joints it was trained with, where they were chosen rather than found.
     pub fn feet(&self) -> Option<Vec<String>> {
         self.model.options.feet.clone()

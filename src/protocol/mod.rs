@@ -15,8 +15,8 @@ use std::fmt::Display;
 
 /// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`;
 /// 3: `Variations`, and Compare's GAN row generated in the engine from the model; 4: `Crash`;
-/// 5: the locks and loop in `Generate`).
-pub const VERSION: u32 = 5;
+/// 5: the locks and loop in `Generate`; 6: `Pyramid`).
+pub const VERSION: u32 = 6;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -91,6 +91,13 @@ pub enum Request {
     /// Panic, as a bug would: the browser tests' way to check that the page restarts the worker
     /// with the clip and the model kept. The page itself never sends it.
     Crash,
+    /// Every trained level of the model `model`: its reconstruction and a sample with `seed`
+    /// (answered by `Levels`).
+    Pyramid {
+        model: Id,
+        #[serde(with = "exact")]
+        seed: u64,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -135,6 +142,12 @@ pub enum Reply {
         frames: usize,
         structure: usize,
         variations: Vec<Variation>,
+    },
+    /// The pyramid, coarsest level first.
+    Levels {
+        #[serde(with = "exact")]
+        seed: u64,
+        levels: Vec<Level>,
     },
     /// The request could not be done, or read: a sentence for the page.
     Failed {
@@ -197,6 +210,19 @@ pub struct Variation {
     pub millis: f64,
     /// `Metrics::values`, as in `CompareRow`.
     pub metrics: [Option<f64>; motif_metrics::COLUMN_COUNT],
+}
+
+/// One level of `Levels`, as the network outputs it there (no drift control, no foot fix).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Level {
+    pub frames: usize,
+    pub fps: f64,
+    /// The standard deviation of the noise the level's generator gets (normalised units).
+    pub amplitude: f32,
+    /// BVH text of the level's reconstruction of the clip, at its frame rate.
+    pub reconstruction: String,
+    /// BVH text of a sample from fresh noise, at its frame rate.
+    pub sample: String,
 }
 
 impl ToWorker {
@@ -338,6 +364,7 @@ mod tests {
             Request::Variations { model: 2, bvh: "HIERARCHY".into(), frames: 9, seed: u64::MAX, count: 9, structure: 0 },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: None },
             Request::Crash,
+            Request::Pyramid { model: 2, seed: 1 << 60 },
         ];
         for (id, request) in (1..).zip(requests) {
             let message = ToWorker::new(id, request);
@@ -356,6 +383,16 @@ mod tests {
                 frames: 9,
                 structure: 1,
                 variations: vec![Variation { bvh: "HIERARCHY".into(), seed: 1 << 60, millis: 2.5, metrics: [Some(0.5); 9] }],
+            },
+            Reply::Levels {
+                seed: 7,
+                levels: vec![Level {
+                    frames: 12,
+                    fps: 7.5,
+                    amplitude: 0.1,
+                    reconstruction: "HIERARCHY".into(),
+                    sample: "HIERARCHY".into(),
+                }],
             },
             Reply::Failed { message: "no".into() },
             Reply::Crashed { message: "panicked".into() },
