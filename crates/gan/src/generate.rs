@@ -18,6 +18,14 @@ pub struct LevelFeatures {
     pub sample: Vec<f32>,
 }
 
+/// What `synthesise` does at every level besides generating: frames to pin to the original, and
+/// where to keep each level's output (the pyramid view).
+#[derive(Default)]
+struct Levels<'a> {
+    pins: &'a [Pin],
+    capture: Option<&'a mut Vec<Vec<f32>>>,
+}
+
 impl Gan {
     /// `frames × channels` features (un-normalised) for an output of `frames` frames.
     ///
@@ -66,13 +74,13 @@ impl Gan {
         let mut rng = Rng::new(seed);
         let noise = scaled(&rng.noise_map(self.channels, targets[start]), self.amplitudes[start]);
         let pins: Vec<Pin> = pins.iter().map(|p| p.shifted(margin as f64)).collect();
-        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng), &pins, None).await?;
+        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng), Levels { pins: &pins, capture: None }).await?;
         Ok(out[margin * self.channels..(margin + frames) * self.channels].to_vec())
     }
 
     /// The pyramid's reconstruction of the original from the fixed noise map z*.
     pub async fn reconstruct_features(&self, device: &Device) -> Result<Vec<f32>, String> {
-        self.synthesise(device, &self.lengths, 0, &self.z_star, None, &[], None).await
+        self.synthesise(device, &self.lengths, 0, &self.z_star, None, Levels::default()).await
     }
 
     /// Every trained level's reconstruction of the original (from z*) and a sample from fresh
@@ -80,11 +88,13 @@ impl Gan {
     /// lengths (no end margins), so level `k` has `lengths[k]` frames.
     pub async fn level_features(&self, device: &Device, seed: u64) -> Result<Vec<LevelFeatures>, String> {
         let mut reconstructions = Vec::new();
-        self.synthesise(device, &self.lengths, 0, &self.z_star, None, &[], Some(&mut reconstructions)).await?;
+        self.synthesise(device, &self.lengths, 0, &self.z_star, None, Levels { pins: &[], capture: Some(&mut reconstructions) })
+            .await?;
         let mut rng = Rng::new(seed);
         let noise = scaled(&rng.noise_map(self.channels, self.lengths[0]), self.amplitudes[0]);
         let mut samples = Vec::new();
-        self.synthesise(device, &self.lengths, 0, &noise, Some(&mut rng), &[], Some(&mut samples)).await?;
+        self.synthesise(device, &self.lengths, 0, &noise, Some(&mut rng), Levels { pins: &[], capture: Some(&mut samples) })
+            .await?;
         let levels = reconstructions.into_iter().zip(samples).enumerate();
         Ok(levels
             .map(|(level, (reconstruction, sample))| LevelFeatures {
@@ -97,7 +107,7 @@ impl Gan {
     }
 
     /// `noise` is the first level's input; `fine` draws the noise of the levels above `start`;
-    /// `None` gives them zeros (the reconstruction's noise). `levels`, when given, receives each
+    /// `None` gives them zeros (the reconstruction's noise). `Levels::capture`, when given, receives each
     /// trained level's output from `start` on (un-normalised, frame-major).
     async fn synthesise(
         &self,
@@ -106,8 +116,7 @@ impl Gan {
         start: usize,
         noise: &[f32],
         mut fine: Option<&mut Rng>,
-        pins: &[Pin],
-        mut levels: Option<&mut Vec<Vec<f32>>>,
+        Levels { pins, capture: mut levels }: Levels<'_>,
     ) -> Result<Vec<f32>, String> {
         let trained = self.generators.len();
         let c = self.channels;
