@@ -115,7 +115,7 @@ impl TrainedModel {
 
     /// Every trained level's reconstruction and a sample from `seed`, at each level's rate.
     pub async fn pyramid(&self, compute: &Compute, seed: u64) -> Result<Vec<gan::LevelMotion>, String> {
-        self.0.levels_async(&compute.device, seed).await
+        self.model.levels_async(&compute.device, seed).await
     }
 
     /// The contact joints it was trained with, where they were chosen rather than found.
