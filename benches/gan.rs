@@ -7,7 +7,7 @@
 mod common;
 
 use burn::prelude::Device;
-use motif_gan::footfix::fix_foot_skate;
+use motif_gan::footfix::{Ground, fix_foot_skate};
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
@@ -162,7 +162,8 @@ fn main() {
         let contacts: Vec<bool> = (0..out.frames() * model.features.layout.feet.len()).map(|i| (i / 7) % 3 != 0).collect();
         let mut fixed = out.clone();
         let start = Instant::now();
-        fix_foot_skate(&mut fixed, &model.features.layout.feet, &contacts);
+        let feet = &model.features.layout.feet;
+        fix_foot_skate(&mut fixed, feet, &contacts, &Ground::of(&model.features.template, feet));
         let fix = start.elapsed().as_secs_f64() * 1000.0;
         println!("  generation: {per_1000:.2} s per 1000 frames; foot fix of {} frames: {fix:.2} ms", out.frames());
     }

@@ -1,8 +1,11 @@
 //! Foot-skate cleanup: while a foot's contact label is on, hold it at the contact run's mean
 //! position with leg IK ([`motif_motion::ik`]: two-bone for hip, knee and ankle, FABRIK for longer
-//! legs), blending in and out with a smoothstep over a few frames. Runs on the host in milliseconds.
+//! legs), blending in and out with a smoothstep over a few frames; a toe held below a moving ankle
+//! turns the ankle to stay put. Between two plants, a foot that skims the floor is lifted as high
+//! as it swings in the clip. Runs on the host in milliseconds.
 
 use glam::{Quat, Vec3};
+use motif_motion::contacts::{PLANT_TOLERANCE, floor_heights, legs_of};
 use motif_motion::locks::smoothstep;
 use motif_motion::{Motion, ik};
 
@@ -13,50 +16,189 @@ pub const BLEND_FRAMES: usize = 5;
 const FABRIK_ITERATIONS: usize = 32;
 const FABRIK_TOLERANCE: f32 = 1e-4;
 
+/// A foot whose planted steps slide faster than this in its clip, in skeleton heights per second,
+/// skims the floor on purpose (a dancer's slide, a captured heel roll): it is never lifted. A
+/// clean plant-and-lift gait slides at ≈ 0 (the synthetic creatures: 1e-6).
+const SKIM_SPEED: f32 = 0.02;
+
+/// How fast a lifted foot rises: its arch is this many times a sine, capped at the swing's peak
+/// (a foot leaves the floor before it moves on, as a clean step does).
+const ARCH_STEEPNESS: f32 = 2.0;
+
+/// What the fix takes from the clip a result was made from: per foot, the floor it stands on and
+/// how high it lifts between plants.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ground {
+    /// Axis of up (0 x, 1 y, 2 z).
+    pub up: usize,
+    /// Lowest height of each foot in the clip.
+    pub floors: Vec<f32>,
+    /// The median peak of each foot's swings above its floor; 0 for a foot that skims (never lifted).
+    swing_peaks: Vec<f32>,
+    /// The longest a foot of the clip stays off the floor, in seconds: a longer gap between two
+    /// plants of a result is not a step, and is left alone.
+    longest_swing: f64,
+}
+
+impl Ground {
+    /// `feet`'s floors and swings in `clip`.
+    pub fn of(clip: &Motion, feet: &[usize]) -> Ground {
+        let (n, up, height) = (clip.skeleton.len(), clip.up_axis(), clip.skeleton.height());
+        let positions = clip.world_positions();
+        let floors = floor_heights(&positions, n, feet, up);
+        let frames = clip.frames();
+        let mut longest = 0usize;
+        let swing_peaks = feet
+            .iter()
+            .zip(&floors)
+            .map(|(&foot, &floor)| {
+                let lift = |t: usize| (positions[t * n + foot][up] - floor) / height;
+                let low = |t: usize| lift(t) <= PLANT_TOLERANCE;
+                let (mut peaks, mut skim, mut low_steps) = (Vec::new(), 0.0f32, 0usize);
+                let mut t = 0;
+                while t < frames {
+                    if low(t) {
+                        if t > 0 && low(t - 1) {
+                            let mut step = positions[t * n + foot] - positions[(t - 1) * n + foot];
+                            step[up] = 0.0;
+                            skim += step.length() / height / clip.frame_time as f32;
+                            low_steps += 1;
+                        }
+                        t += 1;
+                        continue;
+                    }
+                    let start = t;
+                    while t < frames && !low(t) {
+                        t += 1;
+                    }
+                    longest = longest.max(t - start);
+                    peaks.push((start..t).map(lift).fold(0.0, f32::max) * height);
+                }
+                peaks.sort_by(f32::total_cmp);
+                let skims = low_steps > 0 && skim / low_steps as f32 > SKIM_SPEED;
+                if skims || peaks.is_empty() { 0.0 } else { peaks[peaks.len() / 2] }
+            })
+            .collect();
+        Ground { up, floors, swing_peaks, longest_swing: longest as f64 * clip.frame_time }
+    }
+}
+
 /// Fixes `motion` in place. `contacts` is `frames × feet.len()`, row-major; each foot must have
 /// a leg of two bones or more above it ([`leg_chain`]) for the IK, others are left alone.
-pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool]) {
+/// `ground` is [`Ground::of`] the clip `motion` was made from, on the same `feet`.
+pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], ground: &Ground) {
     let frames = motion.frames();
     let n = motion.skeleton.joints.len();
-    if frames == 0 || feet.is_empty() || contacts.len() != frames * feet.len() {
+    if frames == 0 || feet.is_empty() || contacts.len() != frames * feet.len() || ground.floors.len() != feet.len() {
         return;
     }
     let (world_rot, world_pos) = motion.world_transforms();
-    for (f, &ankle) in feet.iter().enumerate() {
+    let column = |j: usize| feet.iter().position(|&f| f == j).expect("a leg is made of feet");
+    for leg in legs_of(&motion.skeleton, feet) {
+        // The leg's top foot is the one the IK moves; the ones below it ride on it.
+        let ankle = leg[0];
         let Some(chain) = leg_chain(motion, ankle) else { continue };
-        // A toe below another listed foot is carried by that foot's fix.
-        if chain[..chain.len() - 1].iter().any(|j| feet.contains(j)) {
-            continue;
-        }
-        let on: Vec<bool> = (0..frames).map(|t| contacts[t * feet.len() + f]).collect();
-        let targets = plant_targets(&on, |t| world_pos[t * n + ankle]);
-        for (t, target) in targets.iter().enumerate() {
-            let Some((target, weight)) = *target else { continue };
+        let plants: Vec<Vec<Option<Plant>>> = leg
+            .iter()
+            .map(|&j| {
+                let on: Vec<bool> = (0..frames).map(|t| contacts[t * feet.len() + column(j)]).collect();
+                plant_targets(&on, |t| world_pos[t * n + j])
+            })
+            .collect();
+        let least = swing_floors(motion, &leg, &plants, ground, column);
+        // Where each toe below the ankle was, on average, while the ankle stood: a planted foot
+        // is held whole, not only at the ankle.
+        let ankle_on: Vec<bool> = (0..frames).map(|t| contacts[t * feet.len() + column(ankle)]).collect();
+        let toes: Vec<Vec<Option<Plant>>> =
+            leg[1..].iter().map(|&toe| plant_targets(&ankle_on, |t| world_pos[t * n + toe])).collect();
+        for t in 0..frames {
             let at = |j: usize| t * n + j;
-            let desired = world_pos[at(ankle)].lerp(target, weight);
-            if chain.len() > 3 {
-                let pose = Pose { rotations: &world_rot[at(0)..at(n)], positions: &world_pos[at(0)..at(n)] };
-                let local = longer_leg_ik(motion, &chain, pose, desired);
-                for (&j, q) in chain.iter().zip(local) {
-                    motion.rotations[at(j)] = q;
-                }
+            let held = plants[0][t].map(|p| world_pos[at(ankle)].lerp(p.position, p.weight));
+            if held.is_none() && least[0][t] == f32::NEG_INFINITY {
                 continue;
             }
-            let (hip, knee) = (chain[0], chain[1]);
-            let (hip_local, knee_local) = two_bone_ik(
-                [world_pos[at(hip)], world_pos[at(knee)], world_pos[at(ankle)]],
-                [world_rot[at(hip)], world_rot[at(knee)]],
-                motion.skeleton.joints[hip].parent.map(|p| world_rot[at(p)]).unwrap_or(Quat::IDENTITY),
-                desired,
-            );
-            // Keep the foot's world orientation: its local rotation absorbs the leg's change.
-            let knee_world =
-                motion.skeleton.joints[hip].parent.map(|p| world_rot[at(p)]).unwrap_or(Quat::IDENTITY) * hip_local * knee_local;
-            motion.rotations[at(hip)] = hip_local;
-            motion.rotations[at(knee)] = knee_local;
-            motion.rotations[at(ankle)] = (knee_world.inverse() * world_rot[at(ankle)]).normalize();
+            let mut desired = held.unwrap_or(world_pos[at(ankle)]);
+            // The ankle turns to point each toe where it stood.
+            let mut ankle_world = world_rot[at(ankle)];
+            for (&toe, plant) in leg[1..].iter().zip(&toes) {
+                if let Some(Plant { position, weight }) = plant[t] {
+                    let (from, to) = (world_pos[at(toe)] - world_pos[at(ankle)], position - desired);
+                    if let (Some(from), Some(to)) = (from.try_normalize(), to.try_normalize()) {
+                        ankle_world = Quat::IDENTITY.slerp(Quat::from_rotation_arc(from, to), weight) * ankle_world;
+                    }
+                }
+            }
+            // Then up, as far as the lowest-reaching foot of the leg needs.
+            let turn = ankle_world * world_rot[at(ankle)].inverse();
+            let lift = leg
+                .iter()
+                .zip(&least)
+                .map(|(&j, least)| least[t] - (desired + turn * (world_pos[at(j)] - world_pos[at(ankle)]))[ground.up])
+                .fold(0.0, f32::max);
+            desired[ground.up] += lift;
+            let pose = Pose { rotations: &world_rot[at(0)..at(n)], positions: &world_pos[at(0)..at(n)] };
+            let local = match chain.len() > 3 {
+                true => longer_leg_ik(motion, &chain, pose, desired, ankle_world),
+                false => two_bone_leg_ik(motion, &chain, pose, desired, ankle_world),
+            };
+            for (&j, q) in chain.iter().zip(local) {
+                motion.rotations[at(j)] = q;
+            }
         }
     }
+}
+
+/// Per foot of `leg` (in its order) and frame, the least height it may have: within each gap
+/// between frames where a foot of the leg is fully planted, a steep arch up to the foot's swing
+/// peak in the clip, so that it does not skim the floor; `-inf` elsewhere. Gaps longer than twice
+/// the clip's longest step are not steps, and are left alone.
+fn swing_floors(
+    motion: &Motion,
+    leg: &[usize],
+    plants: &[Vec<Option<Plant>>],
+    ground: &Ground,
+    column: impl Fn(usize) -> usize,
+) -> Vec<Vec<f32>> {
+    let frames = motion.frames();
+    let mut least = vec![vec![f32::NEG_INFINITY; frames]; leg.len()];
+    let planted = |t: usize| plants.iter().any(|p| p[t].is_some_and(|p| p.weight >= 1.0));
+    // Frames from one plant to the next in the clip's longest step, blends included.
+    let step = (ground.longest_swing / motion.frame_time).round() as usize + 2 * BLEND_FRAMES;
+    let mut t = 0;
+    while t < frames {
+        if planted(t) {
+            t += 1;
+            continue;
+        }
+        let gap = t;
+        while t < frames && !planted(t) {
+            t += 1;
+        }
+        // Frames `gap..t` are free. At the clip's start or end only one plant bounds them: the
+        // arch rises from that side as in a step of the clip's longest.
+        let (after_plant, before_plant) = (gap > 0, t < frames);
+        let span = match (after_plant, before_plant) {
+            (true, true) => t + 1 - gap,
+            (false, false) => continue,
+            _ => step,
+        };
+        if span > 2 * step || t - gap >= span {
+            continue;
+        }
+        for i in gap..t {
+            let from_plant = match (after_plant, before_plant) {
+                (true, true) => i + 1 - gap,
+                (true, false) => (i + 1 - gap).min(span / 2),
+                _ => (t - i).min(span / 2),
+            };
+            let arch = (ARCH_STEEPNESS * (std::f32::consts::PI * from_plant as f32 / span as f32).sin()).min(1.0);
+            for (least, &j) in least.iter_mut().zip(leg) {
+                let k = column(j);
+                least[i] = ground.floors[k] + ground.swing_peaks[k] * arch;
+            }
+        }
+    }
+    least
 }
 
 /// The joints of the leg above `ankle`, top first and `ankle` last, that the fix may turn: up to
@@ -89,8 +231,8 @@ struct Pose<'a> {
 }
 
 /// New local rotations of `chain`'s joints (top first, ankle last) that put the ankle at
-/// `target`, by FABRIK from the leg's own pose; the ankle keeps its world orientation.
-fn longer_leg_ik(motion: &Motion, chain: &[usize], pose: Pose, target: Vec3) -> Vec<Quat> {
+/// `target`, by FABRIK from the leg's own pose, the ankle turned to `ankle_world`.
+fn longer_leg_ik(motion: &Motion, chain: &[usize], pose: Pose, target: Vec3, ankle_world: Quat) -> Vec<Quat> {
     let mut points: Vec<Vec3> = chain.iter().map(|&j| pose.positions[j]).collect();
     let length: f32 = points.windows(2).map(|w| w[0].distance(w[1])).sum();
     ik::fabrik(&mut points, target, FABRIK_TOLERANCE * length, FABRIK_ITERATIONS);
@@ -98,24 +240,31 @@ fn longer_leg_ik(motion: &Motion, chain: &[usize], pose: Pose, target: Vec3) -> 
     let mut local = Vec::with_capacity(chain.len());
     for (i, &j) in chain.iter().enumerate() {
         // Each bone turns the least that takes it from its old direction onto its new one.
-        let turn = match i + 1 < chain.len() {
+        let world = match i + 1 < chain.len() {
             true => {
                 let (old, new) = (pose.positions[chain[i + 1]] - pose.positions[j], points[i + 1] - points[i]);
-                old.try_normalize().zip(new.try_normalize()).map(|(a, b)| Quat::from_rotation_arc(a, b)).unwrap_or(Quat::IDENTITY)
+                let turn = old.try_normalize().zip(new.try_normalize()).map(|(a, b)| Quat::from_rotation_arc(a, b));
+                turn.unwrap_or(Quat::IDENTITY) * pose.rotations[j]
             }
-            false => Quat::IDENTITY,
+            false => ankle_world,
         };
-        let world = turn * pose.rotations[j];
         local.push((above.inverse() * world).normalize());
         above = world;
     }
     local
 }
 
-/// Per frame: the planted position and blend weight, or `None` where the foot is free.
-fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<(Vec3, f32)>> {
+/// Where a foot is held in one frame, and how strongly (1 inside a contact run, less in the blends).
+#[derive(Clone, Copy, Debug)]
+struct Plant {
+    position: Vec3,
+    weight: f32,
+}
+
+/// Per frame: the plant, or `None` where the foot is free.
+fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<Plant>> {
     let frames = on.len();
-    let mut out: Vec<Option<(Vec3, f32)>> = vec![None; frames];
+    let mut out: Vec<Option<Plant>> = vec![None; frames];
     let mut t = 0;
     while t < frames {
         if !on[t] {
@@ -130,14 +279,29 @@ fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<(V
         for (i, slot) in out.iter_mut().enumerate().take((t + BLEND_FRAMES).min(frames)).skip(start.saturating_sub(BLEND_FRAMES))
         {
             let distance = if i < start { start - i } else { (i + 1).saturating_sub(t) };
-            let w = smoothstep(1.0 - distance as f32 / (BLEND_FRAMES + 1) as f32);
+            let weight = smoothstep(1.0 - distance as f32 / (BLEND_FRAMES + 1) as f32);
             // Where two runs' blends overlap, the stronger plant wins.
-            if slot.is_none_or(|(_, old)| old < w) {
-                *slot = Some((mean, w));
+            if slot.is_none_or(|old| old.weight < weight) {
+                *slot = Some(Plant { position: mean, weight });
             }
         }
     }
     out
+}
+
+/// [`two_bone_ik`] on a chain of hip, knee and ankle: their new local rotations, the ankle
+/// turned to `ankle_world`.
+fn two_bone_leg_ik(motion: &Motion, chain: &[usize], pose: Pose, target: Vec3, ankle_world: Quat) -> Vec<Quat> {
+    let [hip, knee, ankle] = [chain[0], chain[1], chain[2]];
+    let hip_parent = motion.skeleton.parent(hip).map(|p| pose.rotations[p]).unwrap_or(Quat::IDENTITY);
+    let (hip_local, knee_local) = two_bone_ik(
+        [pose.positions[hip], pose.positions[knee], pose.positions[ankle]],
+        [pose.rotations[hip], pose.rotations[knee]],
+        hip_parent,
+        target,
+    );
+    let knee_world = hip_parent * hip_local * knee_local;
+    vec![hip_local, knee_local, (knee_world.inverse() * ankle_world).normalize()]
 }
 
 /// New local rotations of hip and knee that put the ankle at `target` (as near as the leg's
@@ -165,7 +329,7 @@ fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], hip_parent: Quat, target: Vec3)
 mod tests {
     use super::*;
     use motif_demo::creature::{self, Creature};
-    use motif_motion::contacts::{contact_labels, find_feet_in, legs_of};
+    use motif_motion::contacts::{contact_labels, find_feet_in};
     use motif_motion::features::FeatureOptions;
 
     /// Per contact run of each foot the fix moves: how far the ankle strays from where the run
@@ -213,7 +377,7 @@ mod tests {
         }
         for (name, input) in [("as captured", walk), ("dragged", dragged)] {
             let mut fixed = input.clone();
-            fix_foot_skate(&mut fixed, &feet, &contacts);
+            fix_foot_skate(&mut fixed, &feet, &contacts, &Ground::of(&input, &feet));
             let [before, after] = [&input, &fixed].map(|m| run_drifts(m, &feet, &contacts));
             let mean = |d: &[f32]| d.iter().sum::<f32>() / d.len() as f32 / height;
             let max = |d: &[f32]| d.iter().copied().fold(0.0, f32::max) / height;
@@ -242,7 +406,7 @@ mod tests {
             dragged.translations[t * n].z += 0.005 * height * t as f32;
         }
         let mut fixed = dragged.clone();
-        fix_foot_skate(&mut fixed, &feet, &contacts);
+        fix_foot_skate(&mut fixed, &feet, &contacts, &Ground::of(motion, &feet));
         for leg in legs_of(&motion.skeleton, &feet) {
             let columns: Vec<usize> = leg.iter().map(|j| feet.iter().position(|f| f == j).unwrap()).collect();
             let on: Vec<bool> = contacts.chunks(feet.len()).flat_map(|row| columns.iter().map(move |&c| row[c])).collect();
@@ -265,6 +429,53 @@ mod tests {
             let motion = creature::generate(kind, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap().motion;
             assert_every_leg_held(&format!("{kind:?}"), &motion);
         }
+    }
+
+    #[test]
+    fn feet_that_skim_the_floor_between_plants_are_lifted() {
+        use motif_metrics::foot_skating_per_leg;
+        for kind in Creature::ALL {
+            let clip = creature::generate(kind, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap().motion;
+            let feet = find_feet_in(&clip);
+            let contacts = contact_labels(&clip, &feet, FeatureOptions::default().contact_speed);
+            let ground = Ground::of(&clip, &feet);
+            // The same gait with every swing flattened: the ankle goes forward a tolerance's
+            // half above the floor, as a generator that blurs its steps gives it.
+            let (n, up, height) = (clip.skeleton.len(), clip.up_axis(), clip.skeleton.height());
+            let (world_rot, world_pos) = clip.world_transforms();
+            let mut skimming = clip.clone();
+            for leg in legs_of(&clip.skeleton, &feet) {
+                let (ankle, k) = (leg[0], feet.iter().position(|&f| f == leg[0]).unwrap());
+                let chain = leg_chain(&clip, ankle).unwrap();
+                for t in (0..clip.frames()).filter(|&t| !contacts[t * feet.len() + k]) {
+                    let pose = Pose { rotations: &world_rot[t * n..(t + 1) * n], positions: &world_pos[t * n..(t + 1) * n] };
+                    let mut low = pose.positions[ankle];
+                    low[up] = ground.floors[k] + 0.5 * PLANT_TOLERANCE * height;
+                    let local = match chain.len() > 3 {
+                        true => longer_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
+                        false => two_bone_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
+                    };
+                    for (&j, q) in chain.iter().zip(local) {
+                        skimming.rotations[t * n + j] = q;
+                    }
+                }
+            }
+            let mut fixed = skimming.clone();
+            fix_foot_skate(&mut fixed, &feet, &contacts, &ground);
+            let [before, after] = [&skimming, &fixed].map(|m| foot_skating_per_leg(&clip, m));
+            for ((leg, before), (_, after)) in before.iter().zip(&after) {
+                eprintln!("{kind:?} leg {leg:?}: skate {before:.3} -> {after:.2e} heights/s");
+                assert!(*before > 0.1 && *after < 0.01, "{kind:?} leg {leg:?}: {before} -> {after}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_clip_whose_feet_slide_on_purpose_is_never_lifted() {
+        let Some(text) = motif_testdata::text("rokoko_jesse_dance.bvh") else { return };
+        let dance = Motion::from_bvh(&motif_bvh::read(&text).unwrap());
+        let feet = find_feet_in(&dance);
+        assert!(Ground::of(&dance, &feet).swing_peaks.iter().all(|&p| p == 0.0));
     }
 
     #[test]

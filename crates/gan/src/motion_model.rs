@@ -4,14 +4,14 @@
 use super::bytes::{ModelError, Reader, Writer};
 use super::contact::{ContactLayout, FootChain, Rotation};
 use super::drift::keep_root_in_range;
-use super::footfix::fix_foot_skate;
+use super::footfix::{Ground, fix_foot_skate};
 use super::model::Gan;
 use super::support::follow_supporting_feet;
 use super::train::TrainData;
 use burn::prelude::*;
 use glam::{Quat, Vec3};
 use motif_bvh::{Channel, Joint};
-use motif_motion::contacts::{floor_heights, standing};
+use motif_motion::contacts::standing;
 use motif_motion::features::{FeatureOptions, Features};
 use motif_motion::locks::{self, Constraints, Pin};
 use motif_motion::rotation::quat_to_6d;
@@ -256,10 +256,10 @@ impl Model {
             let feet = layout.feet.len();
             // Held: where the network says a foot is down, and wherever a foot stands on the
             // clip's floor, slow, whatever the network's label says.
-            let template = &self.features.template;
-            let floors = floor_heights(&template.world_positions(), template.skeleton.len(), &layout.feet, layout.up);
-            follow_supporting_feet(&mut out, &layout.feet, &floors, layout.up);
-            let standing = standing(&out, &layout.feet, &floors, layout.up, self.options.contact_speed);
+            let ground = Ground::of(&self.features.template, &layout.feet);
+            let floors = &ground.floors;
+            follow_supporting_feet(&mut out, &layout.feet, floors, layout.up);
+            let standing = standing(&out, &layout.feet, floors, layout.up, self.options.contact_speed);
             let contacts: Vec<bool> = (0..frames)
                 .flat_map(|i| {
                     let t = if frames < 2 { 0 } else { (i as f64 * (work - 1) as f64 / (frames - 1) as f64).round() as usize };
@@ -268,7 +268,7 @@ impl Model {
                     (0..feet).map(move |n| row[layout.contacts + n] > 0.5 || standing[n])
                 })
                 .collect();
-            fix_foot_skate(&mut out, &layout.feet, &contacts);
+            fix_foot_skate(&mut out, &layout.feet, &contacts, &ground);
         }
         Ok(out)
     }
@@ -682,7 +682,7 @@ mod tests {
         }
         let before = sliding.world_positions();
         let mut fixed = sliding.clone();
-        fix_foot_skate(&mut fixed, &layout.feet, &contacts);
+        fix_foot_skate(&mut fixed, &layout.feet, &contacts, &Ground::of(&input, &layout.feet));
         let after = fixed.world_positions();
         for (k, &foot) in layout.feet.iter().enumerate() {
             // Toes ride on their foot's fix.
