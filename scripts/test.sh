@@ -34,7 +34,7 @@ timed lints cargo clippy --release --locked --workspace --all-targets --keep-goi
 timed installs scripts/setup-test.sh
 
 wasm=(--release --locked --target wasm32-unknown-unknown)
-timed lints cargo clippy "${wasm[@]}" -p motif -- -D warnings
+timed lints cargo clippy "${wasm[@]}" -p motif -p motif-worker -- -D warnings
 for dir in benches/wasm-methods benches/wasm-reader; do
   timed lints cargo clippy "${wasm[@]}" --manifest-path "$dir/Cargo.toml" -- -D warnings
 done
@@ -43,7 +43,7 @@ timed lints cargo deny --locked check licenses bans sources
 # wgpu must find Mesa's lavapipe (the only Vulkan device on CI machines).
 timed native-build cargo test --release --locked --workspace --no-run
 timed tests cargo test --release --locked --workspace
-burn_free=(-p motif-bvh -p motif-motion -p motif-metrics -p motif-methods -p motif-demo -p motif-testdata -p motif-export)
+burn_free=(-p motif-bvh -p motif-motion -p motif-metrics -p motif-methods -p motif-demo -p motif-testdata -p motif-export -p motif-protocol)
 timed native-build cargo test --locked "${burn_free[@]}" --no-run
 timed tests cargo test --locked "${burn_free[@]}"
 

@@ -1,5 +1,5 @@
-//! The `motif` binary: the CLI natively, the web app on wasm32. The engines are the workspace's
-//! other crates; this package only drives them.
+//! The `motif` binary: the CLI natively, the web app's page on wasm32 (its engine worker is
+//! `crates/worker`). The engines are the workspace's other crates; this package only drives them.
 
 #[cfg(target_arch = "wasm32")]
 mod app;
@@ -7,9 +7,6 @@ mod app;
 mod cli;
 #[cfg(any(target_arch = "wasm32", test))]
 mod player;
-#[cfg(any(target_arch = "wasm32", test))]
-mod protocol;
-mod variations;
 #[cfg(any(target_arch = "wasm32", test))]
 mod view;
 
@@ -20,13 +17,5 @@ fn main() -> std::process::ExitCode {
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
-    // Without an explicit call, wasm-ld treats the binary as a "command" and re-runs every static
-    // constructor (cubecl's kernel registries) at the start of each call from JS into wasm, which
-    // makes every callback slower than the last. One call here, before anything else, stops that.
-    unsafe extern "C" {
-        fn __wasm_call_ctors();
-    }
-    // SAFETY: runs the linker-generated constructors exactly once, before any other Rust code.
-    unsafe { __wasm_call_ctors() };
     app::start();
 }

@@ -1,5 +1,5 @@
-// The engine worker: loads the same wasm as the page; in a worker, the app starts its engine
-// (device, training, generation) instead of the UI. The page passes the file names in the URL.
-const params = new URL(self.location.href).searchParams;
-const { default: init } = await import(params.get('js'));
-await init({ module_or_path: params.get('wasm') });
+// The engine worker: loads the engine's own wasm (crates/worker, burn and the GAN), which trunk
+// writes beside this file under its crate's name. Paths are relative to this script, so the site
+// works from any sub-path.
+const { default: init } = await import('./motif-worker.js');
+await init({ module_or_path: new URL('motif-worker_bg.wasm', import.meta.url) });

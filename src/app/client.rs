@@ -2,7 +2,7 @@
 //! page still wants is `protocol::waiting`'s business, not this file's.
 
 use super::dom;
-use crate::protocol::{FromWorker, Id, Reply, Request, ToWorker, js};
+use motif_protocol::{FromWorker, Id, Reply, Request, ToWorker, js};
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::closure::Closure;
@@ -12,25 +12,20 @@ use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 pub struct Engine {
     worker: Worker,
     /// Requests sent before the worker said `Ready`: until its wasm has loaded and its handler is
-    /// in place, a message posted to it would be dropped.
+    /// in place, a message posted to it would be dropped. None once it is ready.
     waiting: Rc<RefCell<Option<Vec<JsValue>>>>,
     _onmessage: Closure<dyn FnMut(MessageEvent)>,
     _onerror: Closure<dyn FnMut(web_sys::Event)>,
 }
 
 impl Engine {
-    /// Starts `worker.js` (beside `boot.js`) on the same wasm files the page loaded. Whatever it
-    /// posts, and an error that stops it, reach `on_message`.
+    /// Starts `worker.js` (beside `boot.js`), which loads the engine's own wasm (`motif-worker`).
+    /// Whatever it posts (`Ready` included, once it reads messages), and an error that stops it,
+    /// reach `on_message`.
     pub fn spawn(on_message: impl Fn(FromWorker) + 'static) -> Result<Engine, String> {
         let boot = dom::document().get_element_by_id("motif-boot").ok_or("the page has no #motif-boot loader")?;
-        let attribute = |name| boot.get_attribute(name).ok_or(format!("#motif-boot has no {name}"));
-        let (src, js, wasm) = (attribute("src")?, attribute("data-js")?, attribute("data-wasm")?);
-        let url = format!(
-            "{}worker.js?js={}&wasm={}",
-            src.strip_suffix("boot.js").unwrap_or("./"),
-            js_sys::encode_uri_component(&js),
-            js_sys::encode_uri_component(&wasm)
-        );
+        let src = boot.get_attribute("src").ok_or("#motif-boot has no src")?;
+        let url = format!("{}worker.js", src.strip_suffix("boot.js").unwrap_or("./"));
         let options = WorkerOptions::new();
         options.set_type(WorkerType::Module);
         let worker = Worker::new_with_options(&url, &options).map_err(|e| dom::js_error(&e))?;
@@ -40,14 +35,12 @@ impl Engine {
         let (queue, target) = (waiting.clone(), worker.clone());
         let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |event: MessageEvent| {
             let message = js::read::<FromWorker>("the engine", event.data()).unwrap_or_else(|failed| failed);
-            match message.reply {
-                Reply::Ready => {
-                    for request in queue.borrow_mut().take().unwrap_or_default() {
-                        let _ = target.post_message(&request);
-                    }
+            if message.reply == Reply::Ready {
+                for request in queue.borrow_mut().take().unwrap_or_default() {
+                    let _ = target.post_message(&request);
                 }
-                _ => messages(message),
             }
+            messages(message);
         });
         // An uncaught error in the worker: a wasm trap (out of memory, or the abort after a
         // panic), or a worker script that did not load. Either way the worker is done.

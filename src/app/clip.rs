@@ -115,7 +115,7 @@ impl Clip {
     /// Reads a file's bytes as the CLI does (8-bit joint names with a warning, binary data
     /// refused); the error names the source and the reader's line (and column).
     pub fn parse(source: Source, bytes: &[u8]) -> Result<Clip, String> {
-        let failed = |error: bvh::ParseError| format!("{}: {}", source.describe(), describe(&error));
+        let failed = |error: bvh::ParseError| format!("{}: {}", source.describe(), motif_protocol::bvh_error(&error));
         let decoded = bvh::decode(bytes).map_err(failed)?;
         let mut bvh = bvh::read(&decoded.text).map_err(failed)?;
         bvh.warnings.splice(0..0, decoded.warning);
@@ -189,14 +189,4 @@ impl Clip {
 
 pub fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
-}
-
-/// Reads BVH text; the error gives the reader's line (and column) and message.
-pub fn read(text: &str) -> Result<Bvh, String> {
-    bvh::read(text).map_err(|error| describe(&error))
-}
-
-fn describe(error: &bvh::ParseError) -> String {
-    let column = error.column.map(|c| format!(", column {c}")).unwrap_or_default();
-    format!("line {}{column}: {}", error.line, error.message)
 }

@@ -1,12 +1,10 @@
 //! The Compare view: every length-changing method on the same clip and length, played side by side
 //! in the viewer, with the metric table under them (exportable as CSV).
 
-use super::{App, Msg, clip, dom};
-use crate::protocol::CompareRow;
-use motif_bvh as bvh;
-use motif_methods::{self as methods, Method};
-use motif_metrics::{self as metrics, Metrics};
+use super::{App, Msg, dom};
+use motif_metrics::Metrics;
 use motif_motion::Motion;
+use motif_protocol::CompareRow;
 use yew::prelude::*;
 
 pub struct Row {
@@ -23,37 +21,14 @@ pub struct Outcome {
     pub rows: Vec<Row>,
 }
 
-/// Runs every method and scores it, in the engine worker (motion matching alone takes hundreds of
-/// ms); the rows cross to the page as BVH text and numbers.
-pub fn run(original: &Motion, frames: usize, seed: u64, gan: Option<(Motion, f64)>) -> Vec<CompareRow> {
-    let row = |name: &str, label: &str, motion: &Motion, millis| CompareRow {
-        name: name.into(),
-        label: label.into(),
-        bvh: bvh::write(&motion.to_bvh()),
-        millis,
-        metrics: metrics::evaluate(original, motion).values(),
-    };
-    let mut rows: Vec<CompareRow> = Method::ALL
-        .into_iter()
-        .map(|method| {
-            let start = dom::now_ms();
-            let motion = methods::run(method, original, frames, seed);
-            row(method.name(), method.label(), &motion, dom::now_ms() - start)
-        })
-        .collect();
-    if let Some((motion, millis)) = gan {
-        rows.push(row("gan", "Pyramid GAN (Motif)", &motion, millis));
-    }
-    rows
-}
-
 impl Outcome {
     /// The page's side: the worker's rows back as motions to play.
     pub fn from_rows(frames: usize, rows: Vec<CompareRow>) -> Result<Outcome, String> {
         let rows = rows
             .into_iter()
             .map(|row| {
-                let parsed = clip::read(&row.bvh).map_err(|e| format!("the engine wrote a bad {} file: {e}", row.name))?;
+                let parsed =
+                    motif_protocol::read_bvh(&row.bvh).map_err(|e| format!("the engine wrote a bad {} file: {e}", row.name))?;
                 Ok(Row {
                     motion: Motion::from_bvh(&parsed),
                     metrics: Metrics::from_values(row.metrics),

@@ -3,11 +3,11 @@
 //! coverage (scored in the engine worker). A click on a figure, or on its card, makes it the result.
 
 use super::viewer::Track;
-use super::{App, Msg, Resized, clip};
-use crate::protocol::Variation;
-use crate::variations::{self, ms_per_thousand_frames};
+use super::{App, Msg, Resized};
 use motif_metrics::Metrics;
 use motif_motion::Motion;
+use motif_protocol::Variation;
+use motif_protocol::variations::{self, ms_per_thousand_frames};
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
 
@@ -37,8 +37,8 @@ impl Crowd {
         let members = variations
             .into_iter()
             .map(|v| {
-                let parsed =
-                    clip::read(&v.bvh).map_err(|e| format!("the engine wrote a bad variation (seed {}): {e}", v.seed))?;
+                let parsed = motif_protocol::read_bvh(&v.bvh)
+                    .map_err(|e| format!("the engine wrote a bad variation (seed {}): {e}", v.seed))?;
                 Ok(Member {
                     motion: Motion::from_bvh(&parsed),
                     text: v.bvh,

@@ -2,16 +2,15 @@
 //! and compare every method.
 //!
 //! The page runs one yew component (`App`) and the canvas viewer's animation loop. Everything that
-//! touches the GAN runs in a worker started from the same wasm (`worker`), reached by messages
-//! (`client`, `crate::protocol`), so training never blocks the page. Nothing here touches tensors.
+//! touches the GAN runs in the engine worker, its own wasm (`crates/worker`), reached by messages
+//! (`client`, `motif_protocol`), so training never blocks the page. This package's wasm cannot
+//! name burn or the GAN (they are native-only dependencies): the page loads without them.
 
 mod client;
 mod clip;
 mod compare;
-mod compute;
 mod crowd;
 mod dom;
-mod engine;
 mod length;
 mod locks;
 mod panels;
@@ -21,14 +20,12 @@ mod selection;
 mod share;
 mod stage;
 mod store;
-mod train;
 mod viewer;
-mod worker;
 
-use crate::protocol::waiting::{Incoming, Job, Waiting};
-use crate::protocol::{FromWorker, GanRow, Id, Reply, Request};
 use clip::{Clip, Demo, Source};
 use motif_motion::length::{Length, Unit};
+use motif_protocol::waiting::{Incoming, Job, Waiting};
+use motif_protocol::{FromWorker, GanRow, Id, Reply, Request};
 use std::cell::RefCell;
 use std::rc::Rc;
 use viewer::{Layout, Track, Viewer};
@@ -36,14 +33,10 @@ use wasm_bindgen::JsCast;
 use web_sys::{HtmlInputElement, KeyboardEvent};
 use yew::prelude::*;
 
-/// Starts the UI on a page, or the engine in the worker the page starts.
+/// Starts the UI.
 pub fn start() {
-    if web_sys::window().is_some() {
-        std::panic::set_hook(Box::new(|info| web_sys::console::error_1(&info.to_string().into())));
-        yew::Renderer::<App>::new().render();
-    } else {
-        worker::start();
-    }
+    std::panic::set_hook(Box::new(|info| web_sys::console::error_1(&info.to_string().into())));
+    yew::Renderer::<App>::new().render();
 }
 
 pub enum Msg {
@@ -95,7 +88,7 @@ pub enum Msg {
 /// The training panel's state (the model runs in the worker; the page keeps its file).
 pub enum Training {
     Idle,
-    Running { status: Option<crate::protocol::Status> },
+    Running { status: Option<motif_protocol::Status> },
     Trained { levels: usize, note: String },
     Failed(String),
 }
@@ -143,7 +136,7 @@ pub struct App {
     model: Option<Model>,
     /// A model file being loaded (name and bytes): it replaces `model` once the engine takes it.
     offered: Option<(String, Vec<u8>)>,
-    losses: Vec<crate::protocol::Point>,
+    losses: Vec<motif_protocol::Point>,
     result: Option<Resized>,
     /// What Download writes the result as.
     format: motif_export::Format,
@@ -193,7 +186,11 @@ impl Component for App {
             waiting: Waiting::default(),
             device: None,
             target: Length { unit: Unit::Ratio, value: 2.0 },
-            preset: shared.preset.clone().filter(|p| motif_gan::Preset::parse(p).is_some()).unwrap_or_else(|| "fast".into()),
+            preset: shared
+                .preset
+                .clone()
+                .filter(|p| motif_protocol::presets::label(p).is_some())
+                .unwrap_or_else(|| "fast".into()),
             seed: shared.seed.unwrap_or(1),
             structure: shared.structure.unwrap_or(0),
             locks: locks::Locks::default(),
@@ -207,7 +204,7 @@ impl Component for App {
             format: motif_export::Format::Bvh,
             compare: None,
             crowd: None,
-            variation_count: crate::variations::DEFAULT_COUNT,
+            variation_count: motif_protocol::variations::DEFAULT_COUNT,
             pyramid: None,
             shelf: store::Shelf::Unknown,
             pending: None,
@@ -371,7 +368,7 @@ impl Component for App {
                 _ => return false,
             },
             Msg::Variations => self.start_variations(),
-            Msg::VariationCount(count) => self.variation_count = count.min(crate::variations::MAX_COUNT),
+            Msg::VariationCount(count) => self.variation_count = count.min(motif_protocol::variations::MAX_COUNT),
             Msg::PickVariation(member) => self.pick_variation(member),
             Msg::CloseVariations => {
                 self.forget_variations();
@@ -531,6 +528,8 @@ impl App {
             }
             Incoming::Notice(Reply::Crashed { message }) => self.engine_crashed(ctx, message),
             Incoming::Notice(Reply::Failed { message }) => self.error = Some(message),
+            // The engine's wasm has loaded: the training panel says it now looks for a device.
+            Incoming::Notice(Reply::Ready) => {}
             Incoming::Notice(_) => self.error = Some("the engine sent an answer to no request".into()),
             Incoming::Stale => {}
         }
@@ -571,7 +570,7 @@ impl App {
                 }
             },
             Reply::Generated { bvh, seed, structure, millis } => {
-                match clip::read(&bvh) {
+                match motif_protocol::read_bvh(&bvh) {
                     Ok(parsed) => {
                         let motion = motif_motion::Motion::from_bvh(&parsed);
                         self.result = Some(Resized { motion, text: bvh, seed, structure, millis });
@@ -933,6 +932,6 @@ fn mark_ready() {
     let window = dom::window();
     let key = wasm_bindgen::JsValue::from_str("motifReady");
     if js_sys::Reflect::get(&window, &key).is_ok_and(|v| v.is_undefined()) {
-        let _ = js_sys::Reflect::set(&window, &key, &dom::now_ms().into());
+        let _ = js_sys::Reflect::set(&window, &key, &motif_protocol::clock::now_ms().into());
     }
 }

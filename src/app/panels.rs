@@ -3,10 +3,10 @@
 
 use super::clip::plural;
 use super::length;
-use super::{App, Msg, Training, engine, selection, stage};
-use motif_gan::Preset;
+use super::{App, Msg, Training, selection, stage};
 use motif_motion::contacts;
 use motif_motion::length::{Length, MAX_RATIO, MIN_RATIO, Unit, duration};
+use motif_protocol::presets;
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
 
@@ -94,15 +94,19 @@ pub fn resize(app: &App, ctx: &Context<App>) -> Html {
             <div class="row">
                 <label for="preset">{"Preset"}</label>
                 <select id="preset" onchange={onpreset} disabled={running}>
-                    { for Preset::ALL.into_iter().map(|preset| html! {
-                        <option value={preset.name()} selected={app.preset == preset.name()}>
-                            { engine::preset_label(preset) }
+                    { for presets::NAMES.into_iter().map(|preset| html! {
+                        <option value={preset} selected={app.preset == preset}>
+                            { presets::label(preset) }
                         </option>
                     }) }
                 </select>
             </div>
             <p class="muted" id="device">
-                { app.device.clone().unwrap_or_else(|| "Starting the engine, looking for WebGPU …".into()) }
+                { app.device.clone().unwrap_or_else(|| match app.engine.as_ref().is_some_and(|engine| engine.started()) {
+                    true => "Starting the engine: looking for WebGPU …".into(),
+                    // The page works meanwhile; only training waits for the engine's own wasm.
+                    false => "Starting the engine: engine loading …".into(),
+                }) }
             </p>
             <div class="row">
                 <button class="primary" id="train" onclick={link.callback(|_| Msg::Train)}

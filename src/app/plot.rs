@@ -1,7 +1,7 @@
 //! The live loss plot: reconstruction and critic losses per level, log scale, on a small canvas.
 
 use super::dom;
-use crate::protocol::Point;
+use motif_protocol::Point;
 use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 

@@ -3,9 +3,9 @@
 //! level's own rate (made in the engine worker), with what the structure slider does explained.
 
 use super::viewer::Track;
-use super::{App, Msg, clip};
-use crate::protocol::Level;
+use super::{App, Msg};
 use motif_motion::Motion;
+use motif_protocol::Level;
 use yew::prelude::*;
 
 pub struct Shown {
@@ -26,7 +26,8 @@ impl Pyramid {
     /// The page's side of `Reply::Levels`: the worker's BVH text back as motions to play.
     pub fn from_reply(seed: u64, levels: Vec<Level>) -> Result<Pyramid, String> {
         let motion = |text: &str, what: &str, level: usize| {
-            let parsed = clip::read(text).map_err(|e| format!("the engine wrote a bad {what} of level {level}: {e}"))?;
+            let parsed =
+                motif_protocol::read_bvh(text).map_err(|e| format!("the engine wrote a bad {what} of level {level}: {e}"))?;
             Ok::<_, String>(Motion::from_bvh(&parsed))
         };
         let levels = levels

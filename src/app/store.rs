@@ -3,8 +3,8 @@
 //! file (with the same skeleton check). Where IndexedDB is missing, refused or full, the page
 //! says so in a sentence and goes on without it.
 //!
-//! The few IndexedDB calls used are declared here: web-sys' `Idb*` features would change web-sys'
-//! feature set and so rebuild wgpu and burn for wasm.
+//! The few IndexedDB calls used are declared here rather than through web-sys' `Idb*` features,
+//! which made wgpu and burn rebuild while the page and the engine were one bundle.
 
 use super::dom::js_error;
 use super::{App, Msg};

@@ -110,7 +110,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         return Err(Failure(format!("motif: --lock and --loop work with --method gan or match, not {}", method.name())));
     }
     if let Some(count) = args.variations {
-        let count = count.unwrap_or(crate::variations::DEFAULT_COUNT);
+        let count = count.unwrap_or(motif_protocol::variations::DEFAULT_COUNT);
         return super::variations::run(&motion, frames, count, &args, &constraints);
     }
     let out = match args.method {

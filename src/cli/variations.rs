@@ -3,10 +3,10 @@
 
 use super::Failure;
 use super::resize::{Args, ResizeMethod, gan_generate, gan_model, other_resize};
-use crate::variations::{ms_per_thousand_frames, seeds};
 use motif_metrics::{Metrics, evaluate, inter_sample_diversity};
 use motif_motion::Motion;
 use motif_motion::locks::Constraints;
+use motif_protocol::variations::{ms_per_thousand_frames, seeds};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

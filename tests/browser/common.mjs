@@ -40,8 +40,8 @@ export async function launch({ webgpu }) {
 }
 
 /** A page that records long tasks and console errors from the very start; `init` runs in it
- * before any of the page's own scripts. */
-export async function openPage(browser, url, { init } = {}) {
+ * before any of the page's own scripts, and `watch(page)` here before it loads. */
+export async function openPage(browser, url, { init, watch } = {}) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
   const page = await context.newPage();
   page.errors = [];
@@ -54,6 +54,7 @@ export async function openPage(browser, url, { init } = {}) {
     }).observe({ type: 'longtask', buffered: true });
   });
   if (init) await page.addInitScript(init);
+  watch?.(page);
   await page.goto(url);
   await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
   return page;

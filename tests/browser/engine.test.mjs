@@ -10,7 +10,7 @@ import {
 } from './common.mjs';
 
 const DEMO = readFileSync(join(ROOT, 'www/demo.bvh'), 'utf8');
-const PROTOCOL_VERSION = Number(readFileSync(join(ROOT, 'src/protocol/mod.rs'), 'utf8').match(/pub const VERSION: u32 = (\d+);/)[1]);
+const PROTOCOL_VERSION = Number(readFileSync(join(ROOT, 'crates/protocol/src/lib.rs'), 'utf8').match(/pub const VERSION: u32 = (\d+);/)[1]);
 const skip = !haveShared && `../shared/bvh/${CLIP} absent: skipped`;
 
 let srv, browser;

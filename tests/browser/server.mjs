@@ -1,6 +1,7 @@
 // Static file servers for the browser tests, on 127.0.0.1 only.
 //
-// `app` serves dist/ (the trunk build) and, under /bvh/, the shared test clips, same-origin.
+// `app` serves dist/ (the trunk build) at its root and again under /motif/ (as a static host serves
+// a site from a sub-path), and, under /bvh/, the shared test clips, same-origin.
 // `foreign` serves the same clips from another port without CORS headers, so a ?clip= link to it
 // fails the way a real cross-origin host without CORS does.
 import { createServer } from 'node:http';
@@ -39,13 +40,16 @@ function handler(roots) {
   };
 }
 
+/** Where `app` serves dist/ a second time. */
+export const SUB_PATH = '/motif/';
+
 function listen(server) {
   return new Promise((ok) => server.listen(0, '127.0.0.1', () => ok(server.address().port)));
 }
 
 /** Starts both servers; returns their base URLs and a close function. */
 export async function startServers({ dist, bvh }) {
-  const app = createServer(handler([['/bvh/', bvh], ['/', dist]]));
+  const app = createServer(handler([['/bvh/', bvh], [SUB_PATH, dist], ['/', dist]]));
   const foreign = createServer(handler([['/bvh/', bvh]]));
   const [appPort, foreignPort] = [await listen(app), await listen(foreign)];
   return {

@@ -1,23 +1,12 @@
 //! The app's only door to the GAN: presets, a chunked trainer, and the trained model. Everything
-//! behind it is the `gan` module's public API; the UI sees plain numbers and motions.
+//! behind it is the `gan` crate's public API; the page sees plain numbers and motions.
 
-use super::compute::Compute;
-use crate::protocol::{Point, Status};
+use crate::compute::Compute;
 use motif_gan::{self as gan, Config, Preset, Trainer};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
 use motif_motion::locks::Constraints;
-
-/// What the preset menu says. `tiny` lets the browser tests (and a curious class) run the whole
-/// pipeline in seconds; it is not meant to look good.
-pub fn preset_label(preset: Preset) -> &'static str {
-    match preset {
-        Preset::Fast => "fast",
-        Preset::Balanced => "balanced",
-        Preset::Quality => "quality (2× slower: truer feet, less variety)",
-        Preset::Tiny => "tiny test (seconds, rough)",
-    }
-}
+use motif_protocol::{Point, Status};
 
 fn config(preset: &str) -> Result<Config, String> {
     Preset::parse(preset).map(Config::preset).ok_or_else(|| format!("unknown preset `{preset}`"))

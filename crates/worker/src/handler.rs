@@ -1,17 +1,16 @@
-//! The engine worker: the same wasm module, started in a dedicated worker, runs everything that
-//! touches the GAN (device, training, generation, model files). One GAN iteration takes more than
-//! 50 ms of JavaScript-thread time even on WebGPU (encoding hundreds of kernel launches), so it
-//! must not run on the page's main thread.
+//! The worker's message handler: every request the page sends, answered. One GAN iteration takes
+//! more than 50 ms of JavaScript-thread time even on WebGPU (encoding hundreds of kernel launches),
+//! so it must not run on the page's main thread.
 
-use super::compute::{self, Compute};
-use super::engine::TrainedModel;
-use super::{compare, dom, train};
-use crate::protocol::{FromWorker, Id, Level, Reply, Request, ToWorker, Variation, js};
-use crate::variations;
+use crate::compute::{self, Compute};
+use crate::engine::TrainedModel;
+use crate::{compare, train};
 use motif_bvh as bvh;
 use motif_motion::Motion;
 use motif_motion::length::{Length, Unit};
 use motif_motion::locks::{Constraints, Lock, Loop};
+use motif_protocol::clock::{now_ms, yield_now};
+use motif_protocol::{FromWorker, Id, Level, Reply, Request, ToWorker, Variation, js, variations};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -36,7 +35,7 @@ struct State {
 
 type Shared = Rc<RefCell<State>>;
 
-/// Installs the message handler and looks for WebGPU; called by `app::start` in a worker.
+/// Installs the message handler and looks for WebGPU.
 pub fn start() {
     // A panic leaves the module unusable: the page hears why, and starts another worker.
     std::panic::set_hook(Box::new(|info| {
@@ -88,7 +87,7 @@ fn fail(id: Id, message: String) {
 
 /// The clip a request names, as the engines take it: without a T-pose reference frame.
 fn clip(text: &str) -> Result<Motion, String> {
-    super::clip::read(text).map(|bvh| Motion::from_bvh(&bvh).without_reference_pose())
+    motif_protocol::read_bvh(text).map(|bvh| Motion::from_bvh(&bvh).without_reference_pose())
 }
 
 /// The clip of a `Compare`, where every method can make `frames` frames of it (the CLI's range).
@@ -122,9 +121,9 @@ async fn timed_generation(
     structure: usize,
     constraints: &Constraints,
 ) -> Result<(Motion, f64), String> {
-    let start = dom::now_ms();
+    let start = now_ms();
     let motion = model.generate(compute, frames, seed, structure, constraints).await?;
-    Ok((motion, dom::now_ms() - start))
+    Ok((motion, now_ms() - start))
 }
 
 fn handle(state: &Shared, id: Id, request: Request) {
@@ -225,7 +224,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
                     let metrics = motif_metrics::evaluate(&original, &motion).values();
                     made.push(Variation { bvh: bvh::write(&motion.to_bvh()), seed, millis, metrics });
                     // Other requests (a new clip, Compare) are read between variations.
-                    dom::yield_now().await;
+                    yield_now().await;
                 }
                 answer(id, Reply::Varied { frames, structure, variations: made });
             });

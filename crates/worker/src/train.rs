@@ -1,12 +1,12 @@
 //! The training loop, run in the engine worker: one iteration at a time, reporting progress and
 //! letting the worker's event loop turn now and then so that Cancel gets through.
 
-use super::compute::Compute;
-use super::dom;
-use super::engine::{TrainedModel, TrainingRun};
-use crate::protocol::Status;
+use crate::compute::Compute;
+use crate::engine::{TrainedModel, TrainingRun};
 use motif_gan::TrainError;
 use motif_motion::Motion;
+use motif_protocol::Status;
+use motif_protocol::clock::{now_ms, yield_now};
 use std::cell::Cell;
 
 /// How long the loop runs before it lets messages (Cancel) in, in ms. The page is never blocked:
@@ -39,7 +39,7 @@ pub async fn run(
 ) -> Result<Finished, String> {
     let mut compute = compute.clone();
     let mut training = TrainingRun::start(motion, preset, feet, &compute)?;
-    let mut slice_start = dom::now_ms();
+    let mut slice_start = now_ms();
     let mut last_report = f64::MIN;
     let mut moved = None;
     loop {
@@ -64,7 +64,7 @@ pub async fn run(
             }
             Err(error) => return Err(error.to_string()),
         };
-        let now = dom::now_ms();
+        let now = now_ms();
         if status.done || status.loss.is_some() || now - last_report >= REPORT_MS {
             last_report = now;
             report(Event::Progress(status.clone()));
@@ -73,8 +73,8 @@ pub async fn run(
             break;
         }
         if now - slice_start >= SLICE_MS {
-            dom::yield_now().await;
-            slice_start = dom::now_ms();
+            yield_now().await;
+            slice_start = now_ms();
         }
     }
     let cancelled = cancel.get().then(|| "cancelled: the levels trained so far are used".to_string());

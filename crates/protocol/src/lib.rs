@@ -7,7 +7,11 @@
 //! is shown, downloaded and shared is the same text. Model files cross as bytes (a `Uint8Array`).
 
 #[cfg(target_arch = "wasm32")]
+pub mod clock;
+#[cfg(target_arch = "wasm32")]
 pub mod js;
+pub mod presets;
+pub mod variations;
 pub mod waiting;
 
 use serde::{Deserialize, Serialize};
@@ -278,6 +282,17 @@ pub fn open<T, E: Display>(
         return Err(FromWorker::failed(header.id, message));
     }
     body().map_err(|e| FromWorker::failed(header.id, format!("{sender} posted a message that cannot be read ({e})")))
+}
+
+/// Reads BVH text as it crosses; the error gives the reader's line (and column) and message.
+pub fn read_bvh(text: &str) -> Result<motif_bvh::Bvh, String> {
+    motif_bvh::read(text).map_err(|error| bvh_error(&error))
+}
+
+/// A reader's error as the page shows it: line (and column), then the message.
+pub fn bvh_error(error: &motif_bvh::ParseError) -> String {
+    let column = error.column.map(|c| format!(", column {c}")).unwrap_or_default();
+    format!("line {}{column}: {}", error.line, error.message)
 }
 
 /// Seeds cross as decimal text: a JS number holds integers exactly only up to 2^53.
