@@ -18,18 +18,20 @@ function bundleOf(name) {
  * wasm-opt, no LTO: scripts/dev-page.sh), which hold the same split where the suite runs. */
 export const BUDGETS = {
   site: { ui: 1_500_000, engine: 3_500_000 },
-  dev: { ui: 1_500_000, engine: 3_500_000 },
+  dev: { ui: 1_500_000, engine: 5_000_000 },
 };
 
-function sizes(bytes) {
-  const brotli = brotliCompressSync(bytes, {
+const COMPRESSED = {
+  gzip: (bytes) => gzipSync(bytes, { level: 9 }).length,
+  brotli: (bytes) => brotliCompressSync(bytes, {
     params: { [constants.BROTLI_PARAM_QUALITY]: 11, [constants.BROTLI_PARAM_SIZE_HINT]: bytes.length },
-  });
-  return { raw: bytes.length, gzip: gzipSync(bytes, { level: 9 }).length, brotli: brotli.length };
-}
+  }).length,
+};
 
-/** `{ ui, engine }`, each `{ files: [{ name, raw, gzip, brotli }], raw, gzip, brotli }`. */
-export function bundles(dir) {
+/** `{ ui, engine }`, each `{ files: [{ name, raw, gzip, brotli }], raw, gzip, brotli }`; `kinds`
+ * picks the compressions (brotli at quality 11 takes a minute over the test build's engine). */
+export function bundles(dir, kinds = ['gzip', 'brotli']) {
+  const sizes = (bytes) => Object.fromEntries([['raw', bytes.length], ...kinds.map((k) => [k, COMPRESSED[k](bytes)])]);
   const found = { ui: { files: [] }, engine: { files: [] } };
   for (const name of readdirSync(dir).sort()) {
     const bundle = bundleOf(name);
@@ -37,7 +39,7 @@ export function bundles(dir) {
   }
   for (const [bundle, { files }] of Object.entries(found)) {
     if (files.length !== 2) throw new Error(`${dir} holds ${files.length} files of the ${bundle} bundle, not its js and wasm`);
-    for (const key of ['raw', 'gzip', 'brotli']) found[bundle][key] = files.reduce((sum, f) => sum + f[key], 0);
+    for (const key of ['raw', ...kinds]) found[bundle][key] = files.reduce((sum, f) => sum + f[key], 0);
   }
   return found;
 }

@@ -17,7 +17,7 @@ before(async () => { srv = await servers(); browser = await launch({ webgpu: fal
 after(async () => { await browser?.close(); await srv?.close(); });
 
 test('the page\'s bundle carries no engine, and both keep the test build\'s byte budgets', () => {
-  const built = bundles(DIST);
+  const built = bundles(DIST, ['gzip']);
   const ui = built.ui.files.find((f) => f.name.endsWith('.wasm'));
   // Every crate leaves its source paths in panic locations: none of burn's may be in the page.
   const text = readFileSync(join(DIST, ui.name)).toString('latin1');
