@@ -9,4 +9,4 @@ export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/motif-target}"
 # trunk takes wasm-bindgen and wasm-opt from PATH (pinned in Trunk.toml) and never downloads them.
 export PATH="$PWD/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 scripts/dev-page.sh
-exec trunk serve --release "$@" index.dev.html
+exec trunk serve --release=true index.dev.html "$@"
