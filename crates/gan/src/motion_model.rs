@@ -593,7 +593,7 @@ mod tests {
     #[test]
     fn locked_ranges_come_out_verbatim_and_loops_close_on_shared_clips() {
         use motif_metrics::score_constraints;
-        use motif_motion::locks::{Lock, Loop};
+        use motif_motion::locks::Lock;
         let device = Device::flex();
         for name in ["cmu_12_01_walk_pybvh.bvh", "rokoko_jesse_dance.bvh"] {
             let Some(input) = shared(name) else { continue };
@@ -604,22 +604,14 @@ mod tests {
             }
             let model = prepared.into_model(trainer.finish().unwrap());
             let frames = input.frames();
-            let third = frames / 3;
-            let cases = [
-                (2 * frames, vec![Lock { frames: 0..10, at: None }, Lock { frames: third..2 * third, at: None }], None),
-                (frames / 2, vec![Lock { frames: frames - 20..frames, at: None }], Some(Loop::Tile)),
-                (frames, vec![Lock { frames: 0..frames, at: None }], None),
-                (3 * frames / 2, vec![Lock { frames: third..third + 30, at: Some(5) }], Some(Loop::InPlace)),
-            ];
-            for (length, locks, looping) in cases {
-                let constraints = Constraints { locks, looping };
+            for (length, constraints) in motif_testdata::lock_cases(frames) {
                 let options = GenerateOptions { seed: 7, ..GenerateOptions::default() };
                 let out = model.generate_constrained(&device, length, &options, &input, &constraints).unwrap();
                 // The BVH round trip, as a user gets the result.
                 let back = Motion::from_bvh(&motif_bvh::read(&motif_bvh::write(&out.to_bvh())).unwrap());
                 assert_eq!(back.frames(), length);
                 let placements = constraints.place(frames, length).unwrap();
-                let scores = score_constraints(&input, &back, &placements, looping.is_some());
+                let scores = score_constraints(&input, &back, &placements, constraints.looping.is_some());
                 assert!(scores.locked_error < 1e-4, "{name} {constraints:?}: locked frames off by {} rad", scores.locked_error);
                 let largest = scores.original_largest_change;
                 assert!(scores.pops().is_empty(), "{name} {constraints:?}: {:?} above {largest}", scores.pops());

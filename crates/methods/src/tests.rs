@@ -68,26 +68,17 @@ fn cuts_keep_the_root_moving_without_jumps() {
 #[test]
 fn matching_keeps_locks_verbatim_and_closes_loops_on_shared_clips() {
     use motif_metrics::score_constraints;
-    use motif_motion::locks::{Constraints, Lock, Loop};
+    use motif_motion::locks::{Constraints, Lock};
     for file in ["cmu_12_01_walk_pybvh.bvh", "rokoko_jesse_dance.bvh"] {
         let Some(clip) = real_clip(file) else { continue };
         let clip = clip.without_reference_pose();
         let frames = clip.frames();
-        let third = frames / 3;
-        let cases = [
-            (2 * frames, vec![Lock { frames: 0..10, at: None }, Lock { frames: third..2 * third, at: None }], None),
-            (frames / 2, vec![Lock { frames: frames - 20..frames, at: None }], Some(Loop::Tile)),
-            (frames, vec![Lock { frames: 0..frames, at: None }], None),
-            (3 * frames / 2, vec![Lock { frames: third..third + 30, at: Some(5) }], Some(Loop::InPlace)),
-            (frames, vec![], Some(Loop::Tile)),
-        ];
-        for (length, locks, looping) in cases {
-            let constraints = Constraints { locks, looping };
+        for (length, constraints) in motif_testdata::lock_cases(frames) {
             let out = motion_matching_constrained(&clip, length, 3, &constraints).unwrap();
             let back = Motion::from_bvh(&motif_bvh::read(&motif_bvh::write(&out.to_bvh())).unwrap());
             assert_eq!(back.frames(), length);
             let placements = constraints.place(frames, length).unwrap();
-            let scores = score_constraints(&clip, &back, &placements, looping.is_some());
+            let scores = score_constraints(&clip, &back, &placements, constraints.looping.is_some());
             assert!(scores.locked_error < 1e-4, "{file} {constraints:?}: locked frames off by {} rad", scores.locked_error);
             assert!(
                 scores.pops().is_empty(),
@@ -98,7 +89,7 @@ fn matching_keeps_locks_verbatim_and_closes_loops_on_shared_clips() {
             assert_eq!(
                 scores.seams.len(),
                 placements.iter().map(|p| usize::from(p.at > 0) + usize::from(p.result().end < length)).sum::<usize>()
-                    + usize::from(looping.is_some())
+                    + usize::from(constraints.looping.is_some())
             );
         }
         let overlapping = Constraints {

@@ -6,6 +6,7 @@
 //! means the real thing was tested. A skip is written straight to stderr: libtest captures
 //! `println!`/`eprintln!` of passing tests, which would hide it.
 
+use motif_motion::locks::{Constraints, Lock, Loop};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -64,6 +65,25 @@ pub fn paths() -> Vec<PathBuf> {
 /// Every shared `.bvh` file as (file name, text), sorted by name.
 pub fn all() -> Vec<(String, String)> {
     paths().iter().map(|p| (p.file_name().unwrap_or_default().to_string_lossy().into_owned(), read(p))).collect()
+}
+
+/// The lock and loop cases every engine is tested on, for a clip of `frames` frames (a few dozen
+/// at least), as (result length, constraints): two locks in a longer result, a lock at the clip's
+/// end in a shorter tiling loop, the whole clip locked, a lock placed with `at` in an in-place
+/// loop, and a loop alone.
+pub fn lock_cases(frames: usize) -> Vec<(usize, Constraints)> {
+    let third = frames / 3;
+    let lock = |range: std::ops::Range<usize>, at| Lock { frames: range, at };
+    [
+        (2 * frames, vec![lock(0..10, None), lock(third..2 * third, None)], None),
+        (frames / 2, vec![lock(frames - 20..frames, None)], Some(Loop::Tile)),
+        (frames, vec![lock(0..frames, None)], None),
+        (3 * frames / 2, vec![lock(third..third + 30, Some(5))], Some(Loop::InPlace)),
+        (frames, vec![], Some(Loop::Tile)),
+    ]
+    .into_iter()
+    .map(|(length, locks, looping)| (length, Constraints { locks, looping }))
+    .collect()
 }
 
 fn read(path: &Path) -> String {
