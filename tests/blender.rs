@@ -84,18 +84,23 @@ fn blender(script: &str, file: &Path, args: &[String]) -> (usize, Vec<(usize, St
     (range[1] - range[0] + 1, points)
 }
 
-/// The largest distance between Blender's joints and `expected` (row-major `frames × joints`), in
-/// skeleton heights `height`, with the number compared.
-fn worst(motion: &Motion, frames: usize, points: &[(usize, String, Vec3)], expected: &[Vec3], height: f32) -> (f32, usize) {
+/// The largest distance between Blender's bones and `expected` (row-major `frames × names`, the
+/// points Motif wrote under `names`), in skeleton heights `height`, with the number compared.
+fn worst(
+    motion: &Motion,
+    frames: usize,
+    points: &[(usize, String, Vec3)],
+    (names, expected): (&[String], &[Vec3]),
+    height: f32,
+) -> (f32, usize) {
     // Blender gives a one-key action the range of two frames.
     assert_eq!(frames, motion.frames().max(2), "Blender's action covers every frame");
-    let skeleton = &motion.skeleton;
     let mut worst = 0.0f32;
     for (frame, bone, p) in points {
-        let joint = skeleton.find(bone).unwrap_or_else(|| panic!("Blender bone {bone} is no joint"));
-        worst = worst.max(p.distance(expected[frame * skeleton.len() + joint]));
+        let point = names.iter().position(|n| n == bone).unwrap_or_else(|| panic!("Blender bone {bone} is no joint"));
+        worst = worst.max(p.distance(expected[frame * names.len() + point]));
     }
-    assert_eq!(points.len(), sample_frames(motion).len() * skeleton.len(), "every joint at every frame compared");
+    assert_eq!(points.len(), sample_frames(motion).len() * names.len(), "every point at every frame compared");
     (worst / height, points.len())
 }
 
@@ -106,10 +111,12 @@ fn blender_error(motion: &Motion) -> (f32, usize) {
     std::fs::write(&file, bvh::write(&motion.to_bvh())).unwrap();
     let list = sample_frames(motion).map(|f| f.to_string()).join(",");
     let (frames, points) = blender(SCRIPT, &file, &[list]);
-    worst(motion, frames, &points, &motion.world_positions(), motion.skeleton.height())
+    let names: Vec<String> = motion.skeleton.joints.iter().map(|j| j.name.clone()).collect();
+    worst(motion, frames, &points, (&names, &motion.world_positions()), motion.skeleton.height())
 }
 
-/// The same for the .glb Motif exports, against Motif's FK in glTF's metres and Y up.
+/// The same for the .glb Motif exports, against Motif's FK in glTF's metres and Y up: every joint
+/// and every End Site (a bone of its own there, so the last bone of each chain has its length).
 fn blender_gltf_error(motion: &Motion) -> (f32, usize, usize) {
     let file: PathBuf = std::env::temp_dir().join(format!("motif-blender-{}.glb", std::process::id()));
     let conversion = Conversion::of(motion);
@@ -118,7 +125,8 @@ fn blender_gltf_error(motion: &Motion) -> (f32, usize, usize) {
     let list = sample_frames(motion).map(|f| f.to_string()).join(",");
     let (frames, points) = blender(GLTF_SCRIPT, &file, &[list, format!("{}", motion.fps().round())]);
     let height = motion.skeleton.height() * conversion.unit.metres();
-    let (error, compared) = worst(motion, frames, &points, &conversion.world_positions(motion), height);
+    let names: Vec<String> = motif_export::points(&motion.skeleton).iter().map(|p| p.name(&motion.skeleton)).collect();
+    let (error, compared) = worst(motion, frames, &points, (&names, &conversion.world_points(motion)), height);
     (error, compared, bytes.len())
 }
 
@@ -150,7 +158,7 @@ fn blender_imports_the_gltf_motif_exports() {
         let motion = Motion::from_bvh(&bvh::read(&text).unwrap()).resample_fps(30.0);
         let (error, compared, size) = blender_gltf_error(&motion);
         println!(
-            "{name} at 30 fps: .glb {size} bytes; Blender vs Motif FK, {compared} joint positions, max error {error:.2e} × height"
+            "{name} at 30 fps: .glb {size} bytes; Blender vs Motif FK, {compared} joint and End Site positions, max error {error:.2e} × height"
         );
         assert!(error <= 1e-3, "{name}: Blender's joints are {error} heights off");
     }

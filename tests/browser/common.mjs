@@ -307,8 +307,10 @@ export async function threePositions(browser, { glb, bvh, frames }) {
 
       // Each track by hand: three.js' track names cannot hold the dots some joint names have.
       const loaded = await new BVHLoader().loadAsync('/clip.bvh');
-      const bones = loaded.skeleton.bones.filter((b) => b.name !== 'ENDSITE');
-      const byName = new Map(bones.map((b) => [b.name, b]));
+      // Motif's points: the joints, then the End Sites in their joints' order (three.js' depth-first order).
+      const end = (b) => b.name === 'ENDSITE';
+      const bones = [...loaded.skeleton.bones.filter((b) => !end(b)), ...loaded.skeleton.bones.filter(end)];
+      const byName = new Map(bones.filter((b) => !end(b)).map((b) => [b.name, b]));
       const tracks = loaded.clip.tracks.map((t) => {
         const dot = t.name.lastIndexOf('.');
         return { track: t, bone: byName.get(t.name.slice(0, dot)), property: t.name.slice(dot + 1), interpolant: t.createInterpolant() };
@@ -317,7 +319,7 @@ export async function threePositions(browser, { glb, bvh, frames }) {
         for (const { track, bone, property, interpolant } of tracks) {
           if (bone) bone[property].fromArray(interpolant.evaluate(track.times[f]));
         }
-        return at(bones, bones[0]);
+        return at(bones, loaded.skeleton.bones[0]);
       });
       return { glb, bvh, joints: { glb: nodes.length, bvh: bones.length } };
     }, frames);
@@ -348,8 +350,9 @@ export function motifExport(input, output) {
   return { metres, zUp: match[3] === 'Z', height: Number(match[2]) * metres };
 }
 
-/** three.js' world joint positions of `glb` and `bvh` against Motif's FK in `csv` at a few
- * frames, in heights of `conversion` (from `motifExport`): `{ glb, bvh, frames, joints }`. */
+/** three.js' world joint and End Site positions of `glb` and `bvh` against Motif's FK in `csv` at
+ * a few frames, in heights of `conversion` (from `motifExport`): `{ glb, bvh, frames, joints }`,
+ * `joints` counting the End Sites too. */
 export async function threeErrors(browser, { glb, bvh, csv }, conversion) {
   const fk = readPositionsCsv(readFileSync(csv, 'utf8'));
   const frames = sampleFrames(fk.positions.length);
@@ -357,7 +360,7 @@ export async function threeErrors(browser, { glb, bvh, csv }, conversion) {
   const want = frames.map((f) => fk.positions[f]);
   const joints = want[0].length;
   if (seen.joints.glb !== joints || seen.joints.bvh !== joints) {
-    throw new Error(`three.js found ${seen.joints.glb} glTF nodes and ${seen.joints.bvh} BVH joints, Motif ${joints}`);
+    throw new Error(`three.js found ${seen.joints.glb} glTF nodes and ${seen.joints.bvh} BVH bones, Motif ${joints} joints and End Sites`);
   }
   const { metres, zUp, height } = conversion;
   // The file's units and axes to glTF's, as Motif converts them: Z up turned −90° about X.

@@ -1,6 +1,6 @@
 // three.js as the real client of what the `motif` CLI exports, for every shared clip: GLTFLoader
-// loads the .glb and BVHLoader the BVH Motif writes, and both put every joint where Motif's own FK
-// (its CSV export) does, within 1e-3 of the skeleton's height.
+// loads the .glb and BVHLoader the BVH Motif writes, and both put every joint and End Site where
+// Motif's own FK (its CSV export) does, within 1e-3 of the skeleton's height.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, readFileSync, readdirSync, statSync } from 'node:fs';
@@ -22,7 +22,11 @@ test('three.js loads the .glb and BVH that motif export writes, joints where Mot
       motifExport(input, files.bvh);
       motifExport(input, files.csv);
       const e = await threeErrors(browser, files, conversion);
-      console.log(`${clip}: ${e.joints} joints at frames ${e.frames.join(',')}; .glb ${statSync(files.glb).size} bytes; ` +
+      // Every End Site is a node of its own, placed where Motif's FK puts it (the CSV's last columns).
+      const text = readFileSync(input, 'utf8');
+      const count = (pattern) => (text.match(pattern) ?? []).length;
+      assert.equal(e.joints, count(/\b(ROOT|JOINT)\s/g) + count(/End Site/g), `${clip}: a glTF node per joint and End Site`);
+      console.log(`${clip}: ${e.joints} joints and End Sites at frames ${e.frames.join(',')}; .glb ${statSync(files.glb).size} bytes; ` +
         `max error vs Motif FK: GLTFLoader ${e.glb.toExponential(2)}, BVHLoader ${e.bvh.toExponential(2)} × height`);
       assert.ok(e.glb <= 1e-3, `${clip}: GLTFLoader's joints are ${e.glb} heights off`);
       // three.js adds position channels to the OFFSET, Motif and Blender take them as the position:

@@ -1,7 +1,8 @@
 //! World joint positions per frame as CSV, in glTF's space (metres, +Y up) so clips compare
-//! whatever their files' units: `frame,time,<joint>_x,<joint>_y,<joint>_z,…`.
+//! whatever their files' units: `frame,time,<joint>_x,<joint>_y,<joint>_z,…`, then the End Sites'
+//! as `<joint>_end_x,…` (the skeleton's [`points`](crate::points)).
 
-use crate::Conversion;
+use crate::{Conversion, points};
 use motif_motion::Motion;
 use std::fmt::Write;
 
@@ -9,15 +10,17 @@ use std::fmt::Write;
 /// micrometres, below any capture's noise).
 pub fn csv(motion: &Motion, conversion: Conversion) -> String {
     let mut out = String::from("frame,time");
-    for joint in &motion.skeleton.joints {
+    let points = points(&motion.skeleton);
+    for point in &points {
+        let name = point.name(&motion.skeleton);
         for axis in ["x", "y", "z"] {
             out.push(',');
-            out.push_str(&field(&format!("{}_{axis}", joint.name)));
+            out.push_str(&field(&format!("{name}_{axis}")));
         }
     }
     out.push('\n');
-    let positions = conversion.world_positions(motion);
-    let n = motion.skeleton.len();
+    let positions = conversion.world_points(motion);
+    let n = points.len();
     for frame in 0..motion.frames() {
         let _ = write!(out, "{frame},{:.6}", frame as f64 * motion.frame_time);
         for p in &positions[frame * n..(frame + 1) * n] {

@@ -1,12 +1,13 @@
 //! Animated glTF 2.0 binary (.glb), the document built from `gltf-json`'s types.
 //!
 //! Each joint is a node named as in the BVH, under its parent, with its OFFSET (in metres) as rest
-//! translation; a skin lists them so importers (Blender) build an armature. One animation samples
+//! translation, and each End Site a leaf node `<joint>_end` under its joint; a skin lists them all
+//! so importers (Blender) build an armature whose last bones have their length. One animation samples
 //! every joint's rotation, and the translation of joints with position channels, at each frame's
 //! time. The conversion to +Y up sits in the root joints' rotations and translations only: every
 //! other local transform is the BVH's, scaled.
 
-use crate::Conversion;
+use crate::{Conversion, Point, points};
 use glam::{Mat4, Quat, Vec3};
 use gltf_json as json;
 use json::accessor::{ComponentType, GenericComponentType, Type};
@@ -23,15 +24,31 @@ pub fn glb(motion: &Motion, conversion: Conversion) -> Result<Vec<u8>, String> {
     let mut doc = Document::new();
 
     let rest = |j: usize| local(motion, conversion, j, skeleton.joints[j].offset, Quat::IDENTITY);
-    let children = skeleton.children();
-    let nodes: Vec<json::Index<json::Node>> = (0..n).map(|j| json::Index::new(j as u32)).collect();
-    for (j, joint) in skeleton.joints.iter().enumerate() {
-        let (translation, rotation) = rest(j);
+    // Node k is point k: the joints, then the End Sites, each a leaf under its joint at its OFFSET.
+    let points = points(skeleton);
+    let nodes: Vec<json::Index<json::Node>> = (0..points.len()).map(|k| json::Index::new(k as u32)).collect();
+    let mut children: Vec<Vec<json::Index<json::Node>>> =
+        skeleton.children().iter().map(|c| c.iter().map(|&c| nodes[c]).collect()).collect();
+    let mut transforms = Vec::with_capacity(points.len());
+    for (k, &point) in points.iter().enumerate() {
+        transforms.push(match point {
+            Point::Joint(j) => rest(j),
+            Point::EndSite(j) => {
+                children[j].push(nodes[k]);
+                (skeleton.joints[j].end_site.unwrap_or_default() * conversion.unit.metres(), Quat::IDENTITY)
+            }
+        });
+    }
+    for (&point, &(translation, rotation)) in points.iter().zip(&transforms) {
+        let children = match point {
+            Point::Joint(j) => std::mem::take(&mut children[j]),
+            Point::EndSite(_) => Vec::new(),
+        };
         doc.root.push(json::Node {
-            name: Some(joint.name.clone()),
+            name: Some(point.name(skeleton)),
             translation: Some(translation.to_array()),
             rotation: (rotation != Quat::IDENTITY).then(|| json::scene::UnitQuaternion(rotation.to_array())),
-            children: (!children[j].is_empty()).then(|| children[j].iter().map(|&c| nodes[c]).collect()),
+            children: (!children.is_empty()).then_some(children),
             ..Default::default()
         });
     }
@@ -40,11 +57,15 @@ pub fn glb(motion: &Motion, conversion: Conversion) -> Result<Vec<u8>, String> {
     doc.root.scene = Some(json::Index::new(0));
 
     if n > 0 {
-        let mut world = vec![Mat4::IDENTITY; n];
-        for j in 0..n {
-            let (t, r) = rest(j);
-            let parent = skeleton.parent(j).map_or(Mat4::IDENTITY, |p| world[p]);
-            world[j] = parent * Mat4::from_rotation_translation(r, t);
+        // Every point is a joint of the skin, End Sites too: an importer (Blender) then gives each
+        // chain's last bone its length.
+        let mut world = Vec::with_capacity(points.len());
+        for (&point, &(t, r)) in points.iter().zip(&transforms) {
+            let parent = match point {
+                Point::Joint(j) => skeleton.parent(j).map_or(Mat4::IDENTITY, |p| world[p]),
+                Point::EndSite(j) => world[j],
+            };
+            world.push(parent * Mat4::from_rotation_translation(r, t));
         }
         let inverse: Vec<f32> = world.iter().flat_map(|m| m.inverse().to_cols_array()).collect();
         let inverse_bind_matrices = Some(doc.accessor(&inverse, Type::Mat4));

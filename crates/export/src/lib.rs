@@ -2,6 +2,9 @@
 //! engines, Blender and three.js, and a CSV of world joint positions per frame ([`csv`]) for
 //! analysis and teaching.
 //!
+//! Both carry the skeleton's [`points`]: every joint, then every BVH End Site (the tip of a leaf
+//! bone, as `<joint>_end`), so a client can draw the last bone of each chain.
+//!
 //! BVH says nothing about units and allows any up axis; glTF wants metres and +Y up. Both exports
 //! go through one [`Conversion`]: the clip's up axis ([`Motion::up_axis`]) turned to +Y, and its
 //! unit guessed from the skeleton's height ([`Unit::guess`]) unless the caller names it.
@@ -14,7 +17,7 @@ pub use csv::csv;
 pub use glb::glb;
 
 use glam::{Quat, Vec3};
-use motif_motion::Motion;
+use motif_motion::{Motion, Skeleton};
 
 /// A file a clip can be written as.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -141,6 +144,41 @@ impl Conversion {
     /// World joint positions in glTF's space, row-major `frames × joints` (Motif's FK, converted).
     pub fn world_positions(&self, motion: &Motion) -> Vec<Vec3> {
         motion.world_positions().into_iter().map(|p| self.point(p)).collect()
+    }
+
+    /// World positions of the skeleton's [`points`] in glTF's space, row-major `frames × points`.
+    pub fn world_points(&self, motion: &Motion) -> Vec<Vec3> {
+        let n = motion.skeleton.len();
+        let (joints, ends) = (motion.world_positions(), motion.world_end_sites());
+        let mut out = Vec::with_capacity(motion.frames() * points(&motion.skeleton).len());
+        for frame in 0..motion.frames() {
+            out.extend(joints[frame * n..(frame + 1) * n].iter().map(|&p| self.point(p)));
+            out.extend(ends[frame * n..(frame + 1) * n].iter().flatten().map(|&p| self.point(p)));
+        }
+        out
+    }
+}
+
+/// A point of the skeleton that the exports place: a joint, or the End Site of one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Point {
+    Joint(usize),
+    EndSite(usize),
+}
+
+/// Every joint in skeleton order, then the End Site of each joint that has one, in the same order.
+pub fn points(skeleton: &Skeleton) -> Vec<Point> {
+    let ends = skeleton.joints.iter().enumerate().filter(|(_, j)| j.end_site.is_some()).map(|(j, _)| Point::EndSite(j));
+    (0..skeleton.len()).map(Point::Joint).chain(ends).collect()
+}
+
+impl Point {
+    /// The node or column name: the joint's, or `<joint>_end` for its End Site.
+    pub fn name(self, skeleton: &Skeleton) -> String {
+        match self {
+            Point::Joint(j) => skeleton.joints[j].name.clone(),
+            Point::EndSite(j) => format!("{}_end", skeleton.joints[j].name),
+        }
     }
 }
 

@@ -8,9 +8,10 @@ fn joint(name: &str, parent: Option<usize>, offset: [f32; 3], channels: &[bvh::C
     Joint { name: name.into(), parent, offset: Vec3::from(offset), channels, first_channel, end_site: None }
 }
 
-/// A figure 170 units tall standing along Z (hips at 100), walking along X, bending its knees.
+/// A figure 170 units tall standing along Z (hips at 100), walking along X, bending its knees; the
+/// feet and the head end in End Sites.
 fn z_up_walk(frames: usize) -> Motion {
-    let skeleton = Skeleton {
+    let mut skeleton = Skeleton {
         joints: vec![
             joint("Hips", None, [0.0, 0.0, 100.0], &[Xposition, Yposition, Zposition, Zrotation, Xrotation, Yrotation], 0),
             joint("Knee", Some(0), [10.0, 0.0, -50.0], &[Zrotation, Xrotation, Yrotation], 6),
@@ -20,6 +21,9 @@ fn z_up_walk(frames: usize) -> Motion {
             joint("Foot2", Some(4), [0.0, 0.0, -50.0], &[Zrotation, Xrotation, Yrotation], 18),
         ],
     };
+    for (j, end) in [(2, [5.0, 0.0, 0.0]), (3, [0.0, 0.0, 10.0]), (5, [5.0, 0.0, 0.0])] {
+        skeleton.joints[j].end_site = Some(Vec3::from(end));
+    }
     let mut rotations = Vec::new();
     let mut translations = Vec::new();
     for f in 0..frames {
@@ -113,10 +117,16 @@ fn a_z_up_clip_stands_up_in_metres() {
     assert!(positions[3].y > 1.6);
     assert!((positions[19 * 6].x - 0.3 * 1.9).abs() < 1e-5);
 
+    // The head's End Site: 10 cm up its bone, which turns 0.2 rad about the clip's Y (glTF's −Z).
+    let points = conversion.world_points(&motion);
+    assert_eq!(points.len(), 20 * 9);
+    let head_end = positions[3] + 0.1 * Vec3::new(0.2f32.sin(), 0.2f32.cos(), 0.0);
+    assert!((points[7] - head_end).length() < 1e-6, "{} vs {head_end}", points[7]);
+
     let bytes = glb(&motion, conversion).unwrap();
     let (names, decoded) = decode_glb(&bytes);
-    assert_eq!(names, ["Hips", "Knee", "Foot", "Head", "Knee2", "Foot2"]);
-    assert!(max_distance(&decoded, &positions) < 1e-6);
+    assert_eq!(names, ["Hips", "Knee", "Foot", "Head", "Knee2", "Foot2", "Foot_end", "Head_end", "Foot2_end"]);
+    assert!(max_distance(&decoded, &points) < 1e-6);
 }
 
 #[test]
@@ -127,9 +137,13 @@ fn the_document_is_valid_gltf() {
     assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize, bytes.len());
     let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
     let animation = gltf.animations().next().unwrap();
-    // A rotation per joint, a translation for the one joint with position channels.
+    // A rotation per joint, a translation for the one joint with position channels; End Sites stay.
     assert_eq!(animation.channels().count(), 7);
-    assert_eq!(gltf.skins().next().unwrap().joints().count(), 6);
+    assert_eq!(gltf.skins().next().unwrap().joints().count(), 9);
+    let head = gltf.nodes().nth(3).unwrap();
+    let end = head.children().next().expect("the head's End Site under it");
+    assert_eq!(end.name(), Some("Head_end"));
+    assert!(Vec3::from(end.transform().decomposed().0).distance(Vec3::new(0.0, 0.0, 0.1)) < 1e-7);
     let times = animation.samplers().next().unwrap().input();
     assert_eq!((times.count(), times.min(), times.max()), (5, Some(vec![0.0].into()), Some(vec![0.4f32].into())));
 }
@@ -144,11 +158,12 @@ fn csv_lists_every_joint_at_every_frame() {
     assert_eq!(lines.len(), 4);
     assert!(lines[0].starts_with("frame,time,Hips_x,Hips_y,Hips_z,Knee_x,"));
     assert!(lines[0].contains(",\"Head,top_x\",\"Head,top_y\",\"Head,top_z\",Knee2_x,"));
+    assert!(lines[0].ends_with(",Foot2_z,Foot_end_x,Foot_end_y,Foot_end_z,\"Head,top_end_x\",\"Head,top_end_y\",\"Head,top_end_z\",Foot2_end_x,Foot2_end_y,Foot2_end_z"));
     let row: Vec<f32> = lines[3].split(',').map(|v| v.parse().unwrap()).collect();
-    assert_eq!(row.len(), 2 + 3 * 6);
+    assert_eq!(row.len(), 2 + 3 * 9);
     assert_eq!(&row[..2], &[2.0, 0.2]);
-    let positions = conversion.world_positions(&motion);
-    for (j, p) in positions[12..18].iter().enumerate() {
+    let positions = conversion.world_points(&motion);
+    for (j, p) in positions[18..27].iter().enumerate() {
         assert!((Vec3::new(row[2 + 3 * j], row[3 + 3 * j], row[4 + 3 * j]) - *p).length() < 1e-5);
     }
 }
@@ -160,9 +175,10 @@ fn every_shared_clip_round_trips_through_glb() {
         let conversion = Conversion::of(&motion);
         let bytes = glb(&motion, conversion).unwrap();
         let (names, decoded) = decode_glb(&bytes);
-        assert_eq!(names.len(), motion.skeleton.len());
+        let ends = text.matches("End Site").count();
+        assert_eq!(names.len(), motion.skeleton.len() + ends, "{name}: a node per joint and per End Site");
         let height = motion.skeleton.height() * conversion.unit.metres();
-        let error = max_distance(&decoded, &conversion.world_positions(&motion)) / height;
+        let error = max_distance(&decoded, &conversion.world_points(&motion)) / height;
         println!(
             "{name}: height {:.1} → unit {}, up axis {}, {} frames, {:.0} kB .glb, decoded vs FK {error:.1e} × height",
             motion.skeleton.height(),
