@@ -263,7 +263,7 @@ fn resize_refuses_a_structure_level_past_the_finest() {
     let out = scratch("structure.bvh");
     let line =
         refusal(&["resize", "{}", "--ratio", "2", "--preset", "tiny", "--keep-structure", "99", "-o", out.to_str().unwrap()]);
-    assert!(line.starts_with("motif: --keep-structure: 99 is past the pyramid's finest level"), "{line}");
+    assert!(line.starts_with("motif: --keep-structure: structure level 99 is past the pyramid's finest level"), "{line}");
 }
 
 #[test]

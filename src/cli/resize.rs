@@ -261,14 +261,7 @@ fn train(
 
 /// `--keep-structure` names a level of the pyramid (checked before training, not after).
 fn check_structure(level: usize, levels: usize) -> Result<(), Failure> {
-    if level >= levels {
-        let top = levels.saturating_sub(1);
-        return Err(Failure::flag(
-            "keep-structure",
-            format!("{level} is past the pyramid's finest level, {top} (0 = free generation)"),
-        ));
-    }
-    Ok(())
+    motif_gan::generate::check_structure(level, levels).map_err(|why| Failure::flag("keep-structure", why))
 }
 
 fn draw(p: &Progress) {

@@ -80,11 +80,17 @@ pub struct Joint {
     pub end_site: Option<Vec3>,
 }
 
+/// The `Frame Time:` a file may declare, in seconds: 10 000 frames per second (ten times the
+/// fastest capture systems) down to one frame every 10 s (slower is a slide show, not motion).
+/// Outside it the clip is broken, and a time like 1e-300 s would make every length in frames
+/// computed from seconds overflow.
+pub const FRAME_TIME: std::ops::RangeInclusive<f64> = 1e-4..=10.0;
+
 /// A whole BVH file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bvh {
     pub joints: Vec<Joint>,
-    /// Seconds per frame, as declared by `Frame Time:`.
+    /// Seconds per frame, as declared by `Frame Time:` (within [`FRAME_TIME`]).
     pub frame_time: f64,
     /// Values per frame (sum of every joint's channel count).
     pub channels_per_frame: usize,

@@ -135,7 +135,19 @@ fn motion_header(c: &mut Cursor) -> Result<(f64, u64, usize), ParseError> {
     c.keyword("Frame")?;
     let token = c.labelled("Time:")?;
     let frame_time = match token.text.parse::<f64>() {
-        Ok(t) if t.is_finite() && t > 0.0 => t,
+        Ok(t) if crate::FRAME_TIME.contains(&t) => t,
+        Ok(t) if t.is_finite() && t > 0.0 => {
+            let (least, most) = (crate::FRAME_TIME.start(), crate::FRAME_TIME.end());
+            return Err(c.error(
+                &token,
+                format!(
+                    "Frame Time: {} is outside {least} s to {most} s ({} to {} frames per second)",
+                    quote(token.text),
+                    1.0 / least,
+                    1.0 / most
+                ),
+            ));
+        }
         _ => {
             return Err(c.error(&token, format!("Frame Time: expects a positive number of seconds, found {}", quote(token.text))));
         }
@@ -584,6 +596,24 @@ mod tests {
         for (text, line, column, message) in cases {
             let e = error(text);
             assert_eq!((e.line, e.column, e.message.as_str()), (*line, *column, *message), "{text:?}");
+        }
+    }
+
+    #[test]
+    fn frame_times_outside_the_bounds_are_refused() {
+        for (text, seconds) in [("0.0001", 1e-4), ("10", 10.0), ("1e-4", 1e-4)] {
+            let bvh = read(&SAMPLE.replace(".0083333", text)).unwrap();
+            assert_eq!(bvh.frame_time, seconds, "{text}");
+        }
+        let outside = "is outside 0.0001 s to 10 s (10000 to 0.1 frames per second)";
+        for text in ["1e-300", "0.00009", "10.5", "1e300"] {
+            let e = error(&SAMPLE.replace(".0083333", text));
+            assert_eq!((e.line, e.column, e.message), (18, Some(13), format!("Frame Time: '{text}' {outside}")));
+        }
+        for text in ["-0.04", "NaN", "inf"] {
+            let e = error(&SAMPLE.replace(".0083333", text));
+            let message = format!("Frame Time: expects a positive number of seconds, found '{text}'");
+            assert_eq!((e.line, e.column, e.message), (18, Some(13), message));
         }
     }
 

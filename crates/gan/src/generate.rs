@@ -26,6 +26,16 @@ struct Levels<'a> {
     capture: Option<&'a mut Vec<Vec<f32>>>,
 }
 
+/// A structure level to generate from (`keep_structure`) must name a level of a pyramid of
+/// `levels`: a larger one is refused, not quietly taken as the finest.
+pub fn check_structure(level: usize, levels: usize) -> Result<(), String> {
+    if level >= levels {
+        let top = levels.saturating_sub(1);
+        return Err(format!("structure level {level} is past the pyramid's finest level, {top} (0 = free generation)"));
+    }
+    Ok(())
+}
+
 impl Gan {
     /// `frames × channels` features (un-normalised) for an output of `frames` frames.
     ///
@@ -67,7 +77,8 @@ impl Gan {
         if frames < 2 {
             return Err(format!("cannot generate {frames} frames (at least 2)"));
         }
-        let start = keep_structure.min(self.generators.len() - 1);
+        check_structure(keep_structure, self.generators.len())?;
+        let start = keep_structure;
         let run = if start == 0 { pyramid::generated_frames(&self.lengths, self.hidden.len() + 1, frames) } else { frames };
         let margin = (run - frames) / 2;
         let targets = pyramid::target_lengths(&self.lengths, run);

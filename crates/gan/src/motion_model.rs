@@ -495,6 +495,10 @@ mod tests {
         assert_ne!(a, model.generate(&device, 96, &GenerateOptions { seed: 4, ..options.clone() }).unwrap());
         let kept = GenerateOptions { keep_structure: 2, ..options.clone() };
         assert_ne!(a, model.generate(&device, 96, &kept).unwrap());
+        let levels = model.gan.generators.len();
+        let past = GenerateOptions { keep_structure: levels, ..options.clone() };
+        let refused = model.generate(&device, 96, &past).unwrap_err();
+        assert!(refused.starts_with(&format!("structure level {levels} is past the pyramid's finest level")), "{refused}");
 
         // Save → load → generate gives the same motion.
         let bytes = model.to_bytes();
