@@ -1,24 +1,39 @@
 //! The result panel's Locks control (ranges of the original, in seconds, kept verbatim in every
-//! result) and Loop switch, and the locked ranges drawn on the timeline.
+//! result, optionally placed at a time of the result) and Loop switch (tiled or in place), and the
+//! locked ranges drawn on the timeline.
 
 use super::{App, Msg};
+use crate::protocol::{LockRange, Looping};
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
+
+/// A range of the original in seconds, and where in the result it starts (none: at the
+/// proportionally matching time), as the CLI's `--lock START:END[@AT]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub start: f64,
+    pub end: f64,
+    pub at: Option<f64>,
+}
 
 /// What the user asked the next results to keep.
 #[derive(Default)]
 pub struct Locks {
-    /// Seconds of the original, sorted, not overlapping.
-    pub ranges: Vec<(f64, f64)>,
+    /// Sorted by start; ranges left where the engine chooses do not overlap (placed ones may: the
+    /// engine refuses those that overlap in the result).
+    pub ranges: Vec<Range>,
     pub looping: bool,
+    /// The loop's root ends where it starts instead of tiling (the CLI's `--in-place`).
+    pub in_place: bool,
     /// Why the last range could not be added.
     pub error: Option<String>,
 }
 
 pub enum Edit {
-    Add(f64, f64),
+    Add(Range),
     Remove(usize),
     Loop(bool),
+    InPlace(bool),
 }
 
 impl Locks {
@@ -26,10 +41,10 @@ impl Locks {
     pub fn edit(&mut self, edit: Edit, duration: f64) {
         self.error = None;
         match edit {
-            Edit::Add(start, end) => match check(start, end, duration, &self.ranges) {
+            Edit::Add(range) => match check(range, duration, &self.ranges) {
                 Ok(()) => {
-                    self.ranges.push((start, end));
-                    self.ranges.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    self.ranges.push(range);
+                    self.ranges.sort_by(|a, b| a.start.total_cmp(&b.start));
                 }
                 Err(why) => self.error = Some(why),
             },
@@ -38,17 +53,25 @@ impl Locks {
             }
             Edit::Remove(_) => {}
             Edit::Loop(on) => self.looping = on,
+            Edit::InPlace(on) => self.in_place = on,
         }
     }
 
-    /// The ranges as frames of a clip at `frame_time` (end exclusive), as the engine takes them.
-    pub fn frames(&self, frame_time: f64) -> Vec<(usize, usize)> {
+    /// The ranges as frames of a clip at `frame_time` (end exclusive), and their places as frames
+    /// of the result (which plays at the clip's rate), as the engine takes them.
+    pub fn frames(&self, frame_time: f64) -> Vec<LockRange> {
         let frame = |s: f64| (s / frame_time).round() as usize;
-        self.ranges.iter().map(|&(start, end)| (frame(start), frame(end))).collect()
+        self.ranges.iter().map(|r| LockRange { start: frame(r.start), end: frame(r.end), at: r.at.map(frame) }).collect()
+    }
+
+    /// The loop switch as the engine takes it.
+    pub fn looping(&self) -> Option<Looping> {
+        self.looping.then_some(if self.in_place { Looping::InPlace } else { Looping::Tile })
     }
 }
 
-fn check(start: f64, end: f64, duration: f64, ranges: &[(f64, f64)]) -> Result<(), String> {
+fn check(range: Range, duration: f64, ranges: &[Range]) -> Result<(), String> {
+    let Range { start, end, at } = range;
     if !(start.is_finite() && end.is_finite()) {
         return Err("give the lock's start and end in seconds".into());
     }
@@ -58,9 +81,23 @@ fn check(start: f64, end: f64, duration: f64, ranges: &[(f64, f64)]) -> Result<(
     if end > duration + 1e-6 {
         return Err(format!("{end} s is past the clip's end ({duration:.2} s)"));
     }
-    match ranges.iter().find(|&&(a, b)| start < b && a < end) {
-        Some((a, b)) => Err(format!("{start} s to {end} s overlaps the lock {a} s to {b} s")),
+    if at.is_some_and(|at| !(at.is_finite() && at >= 0.0)) {
+        return Err("place the lock at a time of the result from 0 s on, or leave \"at\" empty".into());
+    }
+    // Two ranges the engine places both land at their proportional times: overlapping in the
+    // original, they would overlap in the result.
+    let clash = ranges.iter().find(|r| at.is_none() && r.at.is_none() && start < r.end && r.start < end);
+    match clash {
+        Some(r) => Err(format!("{start} s to {end} s overlaps the lock {} s to {} s", r.start, r.end)),
         None => Ok(()),
+    }
+}
+
+impl Range {
+    /// As the list shows it.
+    fn describe(&self) -> String {
+        let placed = self.at.map_or(String::new(), |at| format!(" at {at:.2} s"));
+        format!("{:.2} s – {:.2} s{placed}", self.start, self.end)
     }
 }
 
@@ -72,8 +109,14 @@ pub fn control(app: &App, ctx: &Context<App>) -> Html {
         let input = document.and_then(|d| d.get_element_by_id(id));
         input.map_or(f64::NAN, |e| wasm_bindgen::JsCast::unchecked_into::<HtmlInputElement>(e).value_as_number())
     };
-    let onadd = link.callback(move |_: MouseEvent| Msg::Lock(Edit::Add(value("lock-start"), value("lock-end"))));
-    let onloop = link.callback(|e: Event| Msg::Lock(Edit::Loop(e.target_unchecked_into::<HtmlInputElement>().checked())));
+    let onadd = link.callback(move |_: MouseEvent| {
+        // An empty "at" reads as NaN: the engine places the lock.
+        let at = Some(value("lock-at")).filter(|at| !at.is_nan());
+        Msg::Lock(Edit::Add(Range { start: value("lock-start"), end: value("lock-end"), at }))
+    });
+    let checked = |e: Event| e.target_unchecked_into::<HtmlInputElement>().checked();
+    let onloop = link.callback(move |e: Event| Msg::Lock(Edit::Loop(checked(e))));
+    let oninplace = link.callback(move |e: Event| Msg::Lock(Edit::InPlace(checked(e))));
     let selected = selection_seconds(app);
     let locks = &app.locks;
     html! {
@@ -82,23 +125,30 @@ pub fn control(app: &App, ctx: &Context<App>) -> Html {
                 <label for="lock-start" title="Ranges of the original kept verbatim in every result">{"Lock"}</label>
                 <input type="number" id="lock-start" min="0" step="0.1" placeholder="from s" aria-label="Lock from (seconds)"/>
                 <input type="number" id="lock-end" min="0" step="0.1" placeholder="to s" aria-label="Lock to (seconds)"/>
+                <input type="number" id="lock-at" min="0" step="0.1" placeholder="at s"
+                    title="Where the range starts in the result (empty: at the matching time)"
+                    aria-label="Lock at (seconds of the result, optional)"/>
                 <button id="add-lock" onclick={onadd}>{"Add lock"}</button>
                 if let Some((start, end)) = selected {
                     <button id="lock-selection" title="Lock the range selected on the timeline"
-                        onclick={link.callback(move |_| Msg::Lock(Edit::Add(start, end)))}>{"Lock selection"}</button>
+                        onclick={link.callback(move |_| Msg::Lock(Edit::Add(Range { start, end, at: None })))}>{"Lock selection"}</button>
                 }
                 <label class="inline" title="The result's last frame flows into its first">
                     <input type="checkbox" id="loop-result" checked={locks.looping} onchange={onloop}/>{" Loop"}
+                </label>
+                <label class="inline" title="The loop plays on the spot: its root ends where it starts instead of tiling">
+                    <input type="checkbox" id="loop-in-place" checked={locks.in_place} disabled={!locks.looping}
+                        onchange={oninplace}/>{" in place"}
                 </label>
             </div>
             if let Some(error) = &locks.error {
                 <p class="error" id="lock-error" role="alert">{error}</p>
             }
             <ul id="lock-list">
-                { for locks.ranges.iter().enumerate().map(|(i, &(start, end))| html! {
+                { for locks.ranges.iter().enumerate().map(|(i, range)| html! {
                     <li>
-                        { format!("{start:.2} s – {end:.2} s ") }
-                        <button class="remove-lock" aria-label={format!("Remove the lock {start:.2} s to {end:.2} s")}
+                        { format!("{} ", range.describe()) }
+                        <button class="remove-lock" aria-label={format!("Remove the lock {}", range.describe())}
                             onclick={link.callback(move |_| Msg::Lock(Edit::Remove(i)))}>{"×"}</button>
                     </li>
                 }) }
@@ -126,8 +176,8 @@ pub fn strip(app: &App, play_time: f64) -> Html {
     let x = |s: f64| 1000.0 * (s / play_time).clamp(0.0, 1.0);
     html! {
         <svg class="lock-strip" id="lock-strip" viewBox="0 0 1000 1" preserveAspectRatio="none" aria-hidden="true">
-            { for app.locks.ranges.iter().map(|&(start, end)| html! {
-                <rect class="lock-mark" x={format!("{:.2}", x(start))} y="0" width={format!("{:.2}", x(end) - x(start))} height="1"/>
+            { for app.locks.ranges.iter().map(|r| html! {
+                <rect class="lock-mark" x={format!("{:.2}", x(r.start))} y="0" width={format!("{:.2}", x(r.end) - x(r.start))} height="1"/>
             }) }
         </svg>
     }

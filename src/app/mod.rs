@@ -26,7 +26,7 @@ mod viewer;
 mod worker;
 
 use crate::protocol::waiting::{Incoming, Job, Waiting};
-use crate::protocol::{FromWorker, GanRow, Id, Reply, Request};
+use crate::protocol::{FromWorker, GanRow, Id, LockRange, Looping, Reply, Request};
 use clip::{Clip, Demo, Source};
 use motif_motion::length::{Length, Unit};
 use std::cell::RefCell;
@@ -753,10 +753,11 @@ impl App {
         self.send(Job::Generate, Request::Generate { model, frames, seed: self.seed, structure: self.structure, locks, looping });
     }
 
-    /// The locks in frames of the clip the engine trains on, and the loop switch.
-    fn constraints(&self) -> (Vec<(usize, usize)>, bool) {
+    /// The locks in frames of the clip the engine trains on (and of the result, at the same
+    /// rate), and the loop switch.
+    fn constraints(&self) -> (Vec<LockRange>, Option<Looping>) {
         let frame_time = self.clip.as_ref().map_or(1.0, |c| c.bvh.frame_time);
-        (self.locks.frames(frame_time), self.locks.looping)
+        (self.locks.frames(frame_time), self.locks.looping())
     }
 
     /// Stops waiting for the result being generated, and for the one asked for after it.

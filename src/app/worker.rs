@@ -6,7 +6,7 @@
 use super::compute::{self, Compute};
 use super::engine::TrainedModel;
 use super::{compare, dom, train};
-use crate::protocol::{FromWorker, Id, Level, Reply, Request, ToWorker, Variation, js};
+use crate::protocol::{FromWorker, Id, Level, Looping, Reply, Request, ToWorker, Variation, js};
 use crate::variations;
 use motif_bvh as bvh;
 use motif_motion::Motion;
@@ -176,8 +176,11 @@ fn handle(state: &Shared, id: Id, request: Request) {
                 Err(message) => return fail(id, message),
             };
             let constraints = Constraints {
-                locks: locks.into_iter().map(|(start, end)| Lock { frames: start..end, at: None }).collect(),
-                looping: looping.then_some(Loop::Tile),
+                locks: locks.into_iter().map(|lock| Lock { frames: lock.start..lock.end, at: lock.at }).collect(),
+                looping: looping.map(|mode| match mode {
+                    Looping::Tile => Loop::Tile,
+                    Looping::InPlace => Loop::InPlace,
+                }),
             };
             spawn_local(async move {
                 match timed_generation(&model, frames, seed, structure, &constraints).await {

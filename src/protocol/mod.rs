@@ -15,8 +15,9 @@ use std::fmt::Display;
 
 /// Changes whenever a message changes shape (2: the contact joints in `Train` and `Loaded`;
 /// 3: `Variations`, and Compare's GAN row generated in the engine from the model; 4: `Crash`;
-/// 5: the locks and loop in `Generate`; 6: `Pyramid`).
-pub const VERSION: u32 = 6;
+/// 5: the locks and loop in `Generate`; 6: `Pyramid`; 7: a lock's place in the result and the
+/// in-place loop in `Generate`).
+pub const VERSION: u32 = 7;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -49,17 +50,16 @@ pub enum Request {
     Train { bvh: String, preset: String, feet: Option<Vec<String>> },
     /// Stop the training `training` early: it answers with the levels trained so far.
     Cancel { training: Id },
-    /// Generate from the model that the request `model` (a training or a load) made; `locks`
-    /// are frame ranges of the clip (end exclusive) to keep verbatim, at their proportional time;
-    /// `looping` makes the last frame flow into the first.
+    /// Generate from the model that the request `model` (a training or a load) made, keeping
+    /// `locks` verbatim; with `looping` the last frame flows into the first.
     Generate {
         model: Id,
         frames: usize,
         #[serde(with = "exact")]
         seed: u64,
         structure: usize,
-        locks: Vec<(usize, usize)>,
-        looping: bool,
+        locks: Vec<LockRange>,
+        looping: Option<Looping>,
     },
     /// A model file, for the clip `bvh`: refused when it was trained on another skeleton.
     LoadModel {
@@ -98,6 +98,24 @@ pub enum Request {
         #[serde(with = "exact")]
         seed: u64,
     },
+}
+
+/// Frames `start..end` of the clip (end exclusive) kept verbatim in a result, starting at its
+/// frame `at`, or where none is given at the proportionally matching time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LockRange {
+    pub start: usize,
+    pub end: usize,
+    pub at: Option<usize>,
+}
+
+/// How a looping result's root travel repeats: tiled (each repetition starts where the last
+/// ended) or in place (the net travel taken out).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Looping {
+    Tile,
+    InPlace,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -312,7 +330,7 @@ mod tests {
     fn seeds_cross_exactly_as_text() {
         for seed in [0, 1, (1 << 53) + 1, u64::MAX] {
             let request =
-                ToWorker::new(7, Request::Generate { model: 3, frames: 120, seed, structure: 2, locks: vec![], looping: false });
+                ToWorker::new(7, Request::Generate { model: 3, frames: 120, seed, structure: 2, locks: vec![], looping: None });
             let value = serde_json::to_value(&request).unwrap();
             assert_eq!(value["request"]["seed"], json!(seed.to_string()), "a string, never a JS number");
             assert_eq!(cross("the page", &request), Ok(request));
@@ -321,7 +339,7 @@ mod tests {
         }
         // 2^53 + 1 as a number has already lost its last bit: refused, not rounded.
         let number = json!({ "version": VERSION, "id": 1, "request": { "kind": "generate", "model": 1, "frames": 9,
-            "seed": 9007199254740993_u64, "structure": 0, "locks": [], "looping": false } });
+            "seed": 9007199254740993_u64, "structure": 0, "locks": [], "looping": null } });
         assert!(read::<ToWorker>("the page", number).is_err());
         let negative = json!({ "version": VERSION, "id": 2, "request": { "kind": "compare", "bvh": "", "frames": 9,
             "seed": "-1", "gan": null } });
@@ -358,7 +376,15 @@ mod tests {
             Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into(), feet: None },
             Request::Train { bvh: "HIERARCHY".into(), preset: "tiny".into(), feet: Some(vec!["LPaw".into(), "RPaw".into()]) },
             Request::Cancel { training: 4 },
-            Request::Generate { model: 3, frames: 90, seed: 1, structure: 0, locks: vec![(0, 10), (40, 55)], looping: true },
+            Request::Generate {
+                model: 3,
+                frames: 90,
+                seed: 1,
+                structure: 0,
+                locks: vec![LockRange { start: 0, end: 10, at: None }, LockRange { start: 40, end: 55, at: Some(70) }],
+                looping: Some(Looping::InPlace),
+            },
+            Request::Generate { model: 3, frames: 90, seed: 1, structure: 0, locks: vec![], looping: Some(Looping::Tile) },
             Request::LoadModel { bytes: vec![0, 1, 255], name: "a.motif-model".into(), bvh: "HIERARCHY".into() },
             Request::Compare { bvh: "HIERARCHY".into(), frames: 9, seed: 5, gan: Some(GanRow { model: 2, structure: 1 }) },
             Request::Variations { model: 2, bvh: "HIERARCHY".into(), frames: 9, seed: u64::MAX, count: 9, structure: 0 },
