@@ -6,7 +6,7 @@ use super::pyramid;
 use super::rng::{Draws, Rng};
 use super::train::{Upsampler, residual, scaled};
 use burn::prelude::*;
-use motif_motion::locks::{Pin, pinned_frames};
+use motif_motion::locks::{Pin, pinned_frames, pulled_frames};
 
 /// One level of the pyramid as it generates, `frames × channels` features (un-normalised).
 #[derive(Clone, Debug, PartialEq)]
@@ -64,8 +64,9 @@ impl Gan {
 
     /// [`Gan::generate_features`] with the original's frames pinned where `pins` say (working-rate
     /// frames of the output): at every level the pinned frames of that level's output are replaced
-    /// by the original's, so the finer levels inpaint around them, as GANimator's key-frame
-    /// editing fixes parts of the coarse input.
+    /// by the original's (and those next to them pulled toward the original's, [`PIN_HALO`]), so
+    /// the finer levels inpaint around them, as GANimator's key-frame editing fixes parts of the
+    /// coarse input.
     pub async fn generate_pinned_features(
         &self,
         device: &Device,
@@ -176,21 +177,30 @@ impl Gan {
     }
 }
 
+/// Working frames on each side of a pin over which every level's output is pulled toward the
+/// original's own frames next to the locked range: the generated motion then arrives at a lock
+/// moving as the original does there, and the seam's blend has less to hide. Measured (walk and
+/// dance, ratio 2, tiny preset, seeds 1–3): jerk into a lock from the 99th–100th percentile of
+/// the original's to the 78th–89th, out of one from the 98th–100th to the 25th–58th, with the
+/// local diversity outside the locks 1.865 against 1.880; 4 frames left a 96th, 16 a 100th.
+const PIN_HALO: f64 = 8.0;
+
 impl Gan {
     /// `x` (one level's output standing for `finest` output frames) with its pinned frames
-    /// replaced by the original's.
+    /// replaced by the original's, and the frames within [`PIN_HALO`] of a pin pulled toward the
+    /// original's frames as far from the locked range.
     fn pin(&self, x: Tensor<3>, pins: &[Pin], finest: usize, device: &Device) -> Tensor<3> {
         let [_, c, level] = x.dims();
-        let pinned = pinned_frames(pins, finest, level);
-        if pinned.is_empty() {
+        let pulled = pulled_frames(pins, finest, level, PIN_HALO, self.frames());
+        if pulled.is_empty() {
             return x;
         }
         let mut keep = vec![1.0f32; level];
         let mut values = vec![0.0f32; c * level];
-        for &(t, source) in &pinned {
-            keep[t] = 0.0;
+        for &(t, source, weight) in &pulled {
+            keep[t] = 1.0 - weight;
             for (channel, value) in self.original_at(source).into_iter().enumerate() {
-                values[channel * level + t] = value;
+                values[channel * level + t] = weight * value;
             }
         }
         let keep = Tensor::<3>::from_data(TensorData::new(keep, [1, 1, level]), device);

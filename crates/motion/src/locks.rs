@@ -113,11 +113,26 @@ impl Pin {
 /// resampling maps them): each level frame that some pin covers, with the original's (finest,
 /// fractional) frame it must show.
 pub fn pinned_frames(pins: &[Pin], finest: usize, level: usize) -> Vec<(usize, f64)> {
+    pulled_frames(pins, finest, level, 0.0, usize::MAX).into_iter().map(|(j, source, _)| (j, source)).collect()
+}
+
+/// [`pinned_frames`] with a halo: the level frames within `halo` finest frames of a pin too, where
+/// the original (of `source_frames` frames) has a frame to show there (the one as far from the
+/// locked range), each with the weight that frame takes: 1 on the pin, easing to 0 `halo` away.
+pub fn pulled_frames(pins: &[Pin], finest: usize, level: usize, halo: f64, source_frames: usize) -> Vec<(usize, f64, f32)> {
     let step = if level > 1 { (finest.max(1) - 1) as f64 / (level - 1) as f64 } else { 0.0 };
+    let last = source_frames.saturating_sub(1) as f64;
     (0..level)
         .filter_map(|j| {
             let t = j as f64 * step;
-            pins.iter().find(|p| t >= p.at - 1e-6 && t <= p.at + p.span + 1e-6).map(|p| (j, p.source + (t - p.at).max(0.0)))
+            let pulls = pins.iter().filter_map(|p| {
+                let distance = (p.at - t).max(t - (p.at + p.span));
+                let weight = if distance <= 1e-6 { 1.0 } else { 1.0 - smoothstep((distance / halo) as f32) };
+                // On the pin the level frame never shows a frame before the range's first.
+                let source = p.source + if distance <= 1e-6 { (t - p.at).max(0.0) } else { t - p.at };
+                (weight > 0.0 && (-1e-6..=last + 1e-6).contains(&source)).then_some((j, source.clamp(0.0, last), weight))
+            });
+            pulls.max_by(|a, b| a.2.total_cmp(&b.2))
         })
         .collect()
 }

@@ -44,6 +44,25 @@ fn pins_cover_the_level_frames_inside_them() {
 }
 
 #[test]
+fn a_halo_pulls_the_frames_next_to_a_pin_toward_the_originals_neighbours() {
+    // Original frames 2..12 (of 20) at result frames 20..30, a 4-frame halo.
+    let pin = Placement { source: 2..12, at: 20 }.pin(1.0);
+    let pulled = pulled_frames(&[pin], 60, 60, 4.0, 20);
+    let frames: Vec<usize> = pulled.iter().map(|&(j, _, _)| j).collect();
+    // Before the pin: only two original frames precede it; after: the halo's three frames.
+    assert_eq!(frames, (18..33).collect::<Vec<_>>());
+    for &(j, source, weight) in &pulled {
+        assert_eq!(source, j as f64 - 18.0, "frame {j} shows the original's frame as far from the range");
+        let distance = (20.0 - j as f32).max(j as f32 - 29.0).max(0.0);
+        assert!((weight - (1.0 - smoothstep(distance / 4.0))).abs() < 1e-6, "frame {j}: {weight}");
+    }
+    assert!(pulled[2..12].iter().all(|&(_, _, w)| w == 1.0));
+    // Without a halo, the pin alone.
+    let hard: Vec<_> = pulled_frames(&[pin], 60, 60, 0.0, 20).into_iter().map(|(j, s, _)| (j, s)).collect();
+    assert_eq!(hard, pinned_frames(&[pin], 60, 60));
+}
+
+#[test]
 fn locks_are_copied_verbatim_and_flow_in_and_out() {
     let Some(original) = walk() else { return };
     let n = original.skeleton.len();
