@@ -25,7 +25,7 @@ mod viewer;
 use clip::{Clip, Demo, Source};
 use motif_motion::length::{Length, Unit};
 use motif_protocol::waiting::{Incoming, Job, Waiting};
-use motif_protocol::{FromWorker, GanRow, Id, Reply, Request};
+use motif_protocol::{FromWorker, GanRow, Id, LockRange, Looping, Reply, Request};
 use std::cell::RefCell;
 use std::rc::Rc;
 use viewer::{Layout, Track, Viewer};
@@ -752,10 +752,11 @@ impl App {
         self.send(Job::Generate, Request::Generate { model, frames, seed: self.seed, structure: self.structure, locks, looping });
     }
 
-    /// The locks in frames of the clip the engine trains on, and the loop switch.
-    fn constraints(&self) -> (Vec<(usize, usize)>, bool) {
+    /// The locks in frames of the clip the engine trains on (and of the result, at the same
+    /// rate), and the loop switch.
+    fn constraints(&self) -> (Vec<LockRange>, Option<Looping>) {
         let frame_time = self.clip.as_ref().map_or(1.0, |c| c.bvh.frame_time);
-        (self.locks.frames(frame_time), self.locks.looping)
+        (self.locks.frames(frame_time), self.locks.looping())
     }
 
     /// Stops waiting for the result being generated, and for the one asked for after it.

@@ -10,7 +10,7 @@ use motif_motion::Motion;
 use motif_motion::length::{Length, Unit};
 use motif_motion::locks::{Constraints, Lock, Loop};
 use motif_protocol::clock::{now_ms, yield_now};
-use motif_protocol::{FromWorker, Id, Level, Reply, Request, ToWorker, Variation, js, variations};
+use motif_protocol::{FromWorker, Id, Level, Looping, Reply, Request, ToWorker, Variation, js, variations};
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -175,8 +175,11 @@ fn handle(state: &Shared, id: Id, request: Request) {
                 Err(message) => return fail(id, message),
             };
             let constraints = Constraints {
-                locks: locks.into_iter().map(|(start, end)| Lock { frames: start..end, at: None }).collect(),
-                looping: looping.then_some(Loop::Tile),
+                locks: locks.into_iter().map(|lock| Lock { frames: lock.start..lock.end, at: lock.at }).collect(),
+                looping: looping.map(|mode| match mode {
+                    Looping::Tile => Loop::Tile,
+                    Looping::InPlace => Loop::InPlace,
+                }),
             };
             spawn_local(async move {
                 match timed_generation(&model, frames, seed, structure, &constraints).await {
