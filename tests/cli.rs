@@ -445,9 +445,12 @@ fn export_picks_the_format_from_the_extension_or_the_flag() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&table).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines[0], "frame,time,Hips_x,Hips_y,Hips_z,LeftFoot_x,LeftFoot_y,LeftFoot_z");
-    // Frame 1: the root at (1, 5, 0) in metres, the foot at its offset from there.
-    assert_eq!(lines[1], "0,0.000000,0.000000,5.000000,0.000000,1.000000,0.000000,0.000000");
+    assert_eq!(
+        lines[0],
+        "frame,time,Hips_x,Hips_y,Hips_z,LeftFoot_x,LeftFoot_y,LeftFoot_z,LeftFoot_end_x,LeftFoot_end_y,LeftFoot_end_z"
+    );
+    // Frame 0: the root at (0, 5, 0) in metres, the foot and its End Site at their offsets from there.
+    assert_eq!(lines[1], "0,0.000000,0.000000,5.000000,0.000000,1.000000,0.000000,0.000000,1.000000,-1.000000,1.000000");
     assert!(lines[2].starts_with("1,0.033333,1.000000,5.000000,0.000000,"), "{}", lines[2]);
 
     let bvh = scratch("tiny-again.BVH");
