@@ -98,19 +98,15 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
         // The leg's top foot is the one the IK moves; the ones below it ride on it.
         let ankle = leg[0];
         let Some(chain) = leg_chain(motion, ankle) else { continue };
-        let plants: Vec<Vec<Option<Plant>>> = leg
-            .iter()
-            .map(|&j| {
-                let on: Vec<bool> = (0..frames).map(|t| contacts[t * feet.len() + column(j)]).collect();
-                plant_targets(&on, |t| world_pos[t * n + j])
-            })
-            .collect();
+        let on: Vec<Vec<bool>> =
+            leg.iter().map(|&j| (0..frames).map(|t| contacts[t * feet.len() + column(j)]).collect()).collect();
+        let plants: Vec<Vec<Option<Plant>>> =
+            leg.iter().zip(&on).map(|(&j, on)| plant_targets(on, |t| world_pos[t * n + j])).collect();
         let least = swing_floors(motion, &leg, &plants, ground, column);
         // Where each toe below the ankle was, on average, while the ankle stood: a planted foot
         // is held whole, not only at the ankle.
-        let ankle_on: Vec<bool> = (0..frames).map(|t| contacts[t * feet.len() + column(ankle)]).collect();
         let toes: Vec<Vec<Option<Plant>>> =
-            leg[1..].iter().map(|&toe| plant_targets(&ankle_on, |t| world_pos[t * n + toe])).collect();
+            leg[1..].iter().map(|&toe| plant_targets(&on[0], |t| world_pos[t * n + toe])).collect();
         for t in 0..frames {
             let at = |j: usize| t * n + j;
             let held = plants[0][t].map(|p| world_pos[at(ankle)].lerp(p.position, p.weight));

@@ -179,10 +179,8 @@ impl Gan {
 
 /// Working frames on each side of a pin over which every level's output is pulled toward the
 /// original's own frames next to the locked range: the generated motion then arrives at a lock
-/// moving as the original does there, and the seam's blend has less to hide. Measured (walk and
-/// dance, ratio 2, tiny preset, seeds 1–3): jerk into a lock from the 99th–100th percentile of
-/// the original's to the 78th–89th, out of one from the 98th–100th to the 25th–58th, with the
-/// local diversity outside the locks 1.865 against 1.880; 4 frames left a 96th, 16 a 100th.
+/// moving as the original does there, and the seam's blend has less to hide. Narrower halos left
+/// jerkier seams, wider ones cost diversity outside the locks (issue 12's note has the figures).
 const PIN_HALO: f64 = 8.0;
 
 impl Gan {
