@@ -109,7 +109,7 @@ pub fn panel(app: &App, ctx: &Context<App>) -> Html {
             <p class="muted" id="structure-explained">{"Structure k (the Result panel's slider) generates from level k: \
                 the levels below it are not run, the original brought down to level k − 1's length stands in for them. \
                 So the order of moves up to that coarseness is the original's, and levels k and up invent only finer \
-                detail. At 0 every level runs from noise, so the moves come in a new order."}</p>
+                detail. At 0 the coarsest level runs from noise, so the moves come in a new order."}</p>
         </section>
     }
 }

@@ -1,4 +1,4 @@
-//! Generation from a trained pyramid: one pass, fresh noise at every level as in training.
+//! Generation from a trained pyramid: noise at the level it starts from, then one pass up.
 
 use super::model::Gan;
 use super::nets::{read_async, upload};
@@ -41,9 +41,10 @@ impl Gan {
     ///
     /// `keep_structure = 0` starts from noise at the coarsest level; `k > 0` starts at level `k`
     /// from the original brought to the target length (its order and content kept, details
-    /// re-synthesised). Each level above the start gets noise at its own amplitude too, as the
-    /// generators saw in training (coarsest-only noise, as GANimator samples, measured less
-    /// diverse: walk at 2× global diversity 1.31 against 1.41 without foot fix, same coverage).
+    /// re-synthesised). Only the start level gets noise, as GANimator samples: each level above it
+    /// refines the one below from zero noise, as in the reconstruction its generator was trained
+    /// on. Their own noise, tried too, added mostly jitter and model error, not new moves, and
+    /// made unstable models wander (issue 9's notes; `benches/quality.rs`).
     /// Levels beyond those trained are filled by linear resampling, so a model from a cancelled
     /// run still gives the right length.
     ///
@@ -83,16 +84,15 @@ impl Gan {
         let run = if start == 0 { pyramid::generated_frames(&self.lengths, self.hidden.len() + 1, frames) } else { frames };
         let margin = (run - frames) / 2;
         let targets = pyramid::target_lengths(&self.lengths, run);
-        let mut rng = Rng::new(seed);
-        let noise = scaled(&rng.noise_map(self.channels, targets[start]), self.amplitudes[start]);
+        let noise = scaled(&Rng::new(seed).noise_map(self.channels, targets[start]), self.amplitudes[start]);
         let pins: Vec<Pin> = pins.iter().map(|p| p.shifted(margin as f64)).collect();
-        let out = self.synthesise(device, &targets, start, &noise, Some(&mut rng), Levels { pins: &pins, capture: None }).await?;
+        let out = self.synthesise(device, &targets, start, &noise, Levels { pins: &pins, capture: None }).await?;
         Ok(out[margin * self.channels..(margin + frames) * self.channels].to_vec())
     }
 
     /// The pyramid's reconstruction of the original from the fixed noise map z*.
     pub async fn reconstruct_features(&self, device: &Device) -> Result<Vec<f32>, String> {
-        self.synthesise(device, &self.lengths, 0, &self.z_star, None, Levels::default()).await
+        self.synthesise(device, &self.lengths, 0, &self.z_star, Levels::default()).await
     }
 
     /// Every trained level's reconstruction of the original (from z*) and a sample from fresh
@@ -100,13 +100,11 @@ impl Gan {
     /// lengths (no end margins), so level `k` has `lengths[k]` frames.
     pub async fn level_features(&self, device: &Device, seed: u64) -> Result<Vec<LevelFeatures>, String> {
         let mut reconstructions = Vec::new();
-        self.synthesise(device, &self.lengths, 0, &self.z_star, None, Levels { pins: &[], capture: Some(&mut reconstructions) })
+        self.synthesise(device, &self.lengths, 0, &self.z_star, Levels { pins: &[], capture: Some(&mut reconstructions) })
             .await?;
-        let mut rng = Rng::new(seed);
-        let noise = scaled(&rng.noise_map(self.channels, self.lengths[0]), self.amplitudes[0]);
+        let noise = scaled(&Rng::new(seed).noise_map(self.channels, self.lengths[0]), self.amplitudes[0]);
         let mut samples = Vec::new();
-        self.synthesise(device, &self.lengths, 0, &noise, Some(&mut rng), Levels { pins: &[], capture: Some(&mut samples) })
-            .await?;
+        self.synthesise(device, &self.lengths, 0, &noise, Levels { pins: &[], capture: Some(&mut samples) }).await?;
         let levels = reconstructions.into_iter().zip(samples).enumerate();
         Ok(levels
             .map(|(level, (reconstruction, sample))| LevelFeatures {
@@ -118,8 +116,7 @@ impl Gan {
             .collect())
     }
 
-    /// `noise` is the first level's input; `fine` draws the noise of the levels above `start`;
-    /// `None` gives them zeros (the reconstruction's noise). `Levels::capture`, when given, receives each
+    /// `noise` is the first level's input; the levels above `start` get none. `Levels::capture`, when given, receives each
     /// trained level's output from `start` on (un-normalised, frame-major).
     async fn synthesise(
         &self,
@@ -127,7 +124,6 @@ impl Gan {
         targets: &[usize],
         start: usize,
         noise: &[f32],
-        mut fine: Option<&mut Rng>,
         Levels { pins, capture: mut levels }: Levels<'_>,
     ) -> Result<Vec<f32>, String> {
         let trained = self.generators.len();
@@ -145,12 +141,7 @@ impl Gan {
         self.capture(levels.as_deref_mut(), &x, targets[start]).await?;
         for level in start + 1..trained {
             let prev = Upsampler::new(targets[level - 1], targets[level], device).apply(x);
-            let noise = match fine.as_deref_mut() {
-                Some(rng) => {
-                    upload(&scaled(&rng.noise_map(c, targets[level]), self.amplitudes[level]), c, targets[level], device)
-                }
-                None => Tensor::zeros(prev.dims(), device),
-            };
+            let noise = Tensor::zeros(prev.dims(), device);
             x = self.pin(residual(&self.generator(level, device), noise, Some(prev)), pins, frames, device);
             self.capture(levels.as_deref_mut(), &x, targets[level]).await?;
         }
@@ -219,8 +210,10 @@ impl Gan {
 
 #[cfg(test)]
 mod tests {
+    use crate::nets::{read, upload};
+    use crate::train::{Upsampler, residual};
     use crate::{Config, Preset, TrainData, Trainer, pyramid};
-    use burn::prelude::Device;
+    use burn::prelude::*;
 
     /// A clip of many smooth channels: enough input noise dimensions for a generator to memorise
     /// its reconstruction noise if every channel draws its own.
@@ -259,5 +252,30 @@ mod tests {
             ratio += step_rms(&out) / original / 6.0;
         }
         assert!(ratio > 0.6, "samples move at {ratio:.2} of the original's frame-to-frame change");
+    }
+
+    #[test]
+    fn only_the_start_level_gets_noise() {
+        // Regression: every level drew noise of its own, which added jitter and model error more
+        // than new moves. Each finer level must be its generator's refinement of the one below.
+        let device = Device::flex();
+        let (frames, channels) = (40, 8);
+        let config =
+            Config { hidden: vec![16, 16], iterations: 10, coarsest_ratio: 0.5, growth: 1.5, ..Config::preset(Preset::Tiny) };
+        let mut trainer = Trainer::new(waves(frames, channels), config, &device).unwrap();
+        while !trainer.is_done() {
+            pollster::block_on(trainer.step(50)).unwrap();
+        }
+        let gan = trainer.finish().unwrap();
+        let levels = pollster::block_on(gan.level_features(&device, 7)).unwrap();
+        assert!(levels.len() >= 2);
+        let normalised = |k: usize| pyramid::to_channel_major(&gan.norm.apply(&levels[k].sample), levels[k].frames, channels);
+        for k in 1..levels.len() {
+            let (from, to) = (levels[k - 1].frames, levels[k].frames);
+            let prev = Upsampler::new(from, to, &device).apply(upload(&normalised(k - 1), channels, from, &device));
+            let refined = read(residual(&gan.generator(k, &device), Tensor::zeros(prev.dims(), &device), Some(prev)));
+            let error = refined.iter().zip(normalised(k)).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+            assert!(error < 1e-3 * gan.amplitudes[0], "level {k} is {error} off its refinement of level {}", k - 1);
+        }
     }
 }
