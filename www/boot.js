@@ -5,6 +5,7 @@ const BROWSERS = 'Chrome or Edge 91 or later, Firefox 114 or later, or Safari 16
 const boot = document.getElementById('motif-boot');
 
 function refuse(problem, advice) {
+  if (window.motifEngine) window.motifEngine.worker.terminate();
   const box = document.createElement('div');
   box.className = 'boot-error';
   box.setAttribute('role', 'alert');
@@ -37,9 +38,20 @@ function missing() {
   return null;
 }
 
+// The engine's worker starts before the page's bundle loads, so that both bundles download and
+// compile at once. The page takes it from window.motifEngine (src/app/client.rs) with the events
+// it fired until then, which these handlers keep for it.
+function startEngine() {
+  const worker = new Worker(new URL('worker.js', import.meta.url), { type: 'module' });
+  const early = [];
+  worker.onmessage = worker.onerror = function (event) { early.push(event); };
+  window.motifEngine = { worker: worker, early: early };
+}
+
 async function start() {
   const problem = missing();
   if (problem) return refuse(problem, `Motif needs WebAssembly with SIMD and module workers: ${BROWSERS} will work`);
+  startEngine();
   const reload = 'Check the connection and reload the page';
   let init;
   try {

@@ -19,16 +19,15 @@ pub struct Engine {
 }
 
 impl Engine {
-    /// Starts `worker.js` (beside `boot.js`), which loads the engine's own wasm (`motif-worker`).
+    /// Takes the worker `boot.js` started while the page's bundle loaded, the first time, else
+    /// starts `worker.js` (beside `boot.js`), which loads the engine's own wasm (`motif-worker`).
     /// Whatever it posts (`Ready` included, once it reads messages), and an error that stops it,
-    /// reach `on_message`.
+    /// reach `on_message`, those from before the page took it too.
     pub fn spawn(on_message: impl Fn(FromWorker) + 'static) -> Result<Engine, String> {
-        let boot = dom::document().get_element_by_id("motif-boot").ok_or("the page has no #motif-boot loader")?;
-        let src = boot.get_attribute("src").ok_or("#motif-boot has no src")?;
-        let url = format!("{}worker.js", src.strip_suffix("boot.js").unwrap_or("./"));
-        let options = WorkerOptions::new();
-        options.set_type(WorkerType::Module);
-        let worker = Worker::new_with_options(&url, &options).map_err(|e| dom::js_error(&e))?;
+        let (worker, early) = match take_booted() {
+            Some(booted) => booted,
+            None => (start_worker()?, js_sys::Array::new()),
+        };
         let on_message = Rc::new(on_message);
         let messages = on_message.clone();
         let waiting: Rc<RefCell<Option<Vec<JsValue>>>> = Rc::new(RefCell::new(Some(Vec::new())));
@@ -52,6 +51,10 @@ impl Engine {
         });
         worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
         worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
+        for event in early.iter() {
+            let handler = if event.is_instance_of::<MessageEvent>() { onmessage.as_ref() } else { onerror.as_ref() };
+            handler.unchecked_ref::<js_sys::Function>().call1(&JsValue::NULL, &event).map_err(|e| dom::js_error(&e))?;
+        }
         Ok(Engine { worker, waiting, _onmessage: onmessage, _onerror: onerror })
     }
 
@@ -68,6 +71,29 @@ impl Engine {
         }
         Ok(())
     }
+}
+
+/// The engine worker `boot.js` started before the page's bundle had loaded, so that both bundles
+/// download at once, and the events it fired until now (its handlers only kept them), which it
+/// hands over once: `window.motifEngine`, `{ worker, early }`.
+fn take_booted() -> Option<(Worker, js_sys::Array)> {
+    let window = dom::window();
+    let key = JsValue::from_str("motifEngine");
+    let booted = js_sys::Reflect::get(&window, &key).ok().filter(JsValue::is_object)?;
+    js_sys::Reflect::delete_property(&window, &key).ok()?;
+    let worker = js_sys::Reflect::get(&booted, &"worker".into()).ok()?.dyn_into().ok()?;
+    let early = js_sys::Reflect::get(&booted, &"early".into()).ok()?.dyn_into().ok()?;
+    Some((worker, early))
+}
+
+/// A new engine worker (after a crash, or where `boot.js` started none).
+fn start_worker() -> Result<Worker, String> {
+    let boot = dom::document().get_element_by_id("motif-boot").ok_or("the page has no #motif-boot loader")?;
+    let src = boot.get_attribute("src").ok_or("#motif-boot has no src")?;
+    let url = format!("{}worker.js", src.strip_suffix("boot.js").unwrap_or("./"));
+    let options = WorkerOptions::new();
+    options.set_type(WorkerType::Module);
+    Worker::new_with_options(&url, &options).map_err(|e| dom::js_error(&e))
 }
 
 impl Drop for Engine {
