@@ -46,12 +46,27 @@ function startEngine() {
   const early = [];
   worker.onmessage = worker.onerror = function (event) { early.push(event); };
   window.motifEngine = { worker: worker, early: early };
+  return worker;
+}
+
+// The optimised site names its service worker (www/sw.js) in index.html; it is registered once
+// the engine has loaded, so that the copies it keeps for offline use do not compete with the
+// first load's downloads. The development and test page names none (scripts/dev-page.sh).
+function keepOffline(engine) {
+  const sw = document.querySelector('meta[name="motif-service-worker"]');
+  // A page it serves already has it: the browser checks for a new build on each visit itself.
+  if (!sw || !('serviceWorker' in navigator) || navigator.serviceWorker.controller) return;
+  engine.addEventListener('message', function () {
+    navigator.serviceWorker.register(new URL(sw.content, document.baseURI)).catch(function (e) {
+      console.warn(`Motif will not open offline: its service worker did not register (${e.message || e})`);
+    });
+  }, { once: true });
 }
 
 async function start() {
   const problem = missing();
   if (problem) return refuse(problem, `Motif needs WebAssembly with SIMD and module workers: ${BROWSERS} will work`);
-  startEngine();
+  keepOffline(startEngine());
   const reload = 'Check the connection and reload the page';
   let init;
   try {

@@ -55,6 +55,10 @@ export async function startServers({ dist, bvh }) {
   return {
     app: `http://127.0.0.1:${appPort}`,
     foreign: `http://127.0.0.1:${foreignPort}`,
-    close: () => Promise.all([app, foreign].map((s) => new Promise((ok) => s.close(ok)))),
+    // Idle keep-alive connections are closed too: after close() nothing more is served.
+    close: () => Promise.all([app, foreign].map((s) => new Promise((ok) => {
+      s.close(ok);
+      s.closeAllConnections();
+    }))),
   };
 }
