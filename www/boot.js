@@ -38,9 +38,9 @@ function missing() {
   return null;
 }
 
-// The engine's worker starts before the page's bundle loads, so that both bundles download and
-// compile at once. The page takes it from window.motifEngine (src/app/client.rs) with the events
-// it fired until then, which these handlers keep for it.
+// The engine's worker starts before the page's bundle does, so that the engine downloads and
+// compiles while the page compiles and starts. The page takes it from window.motifEngine
+// (src/app/client.rs) with the events it fired until then, which these handlers keep for it.
 function startEngine() {
   const worker = new Worker(new URL('worker.js', import.meta.url), { type: 'module' });
   const early = [];
@@ -66,7 +66,6 @@ function keepOffline(engine) {
 async function start() {
   const problem = missing();
   if (problem) return refuse(problem, `Motif needs WebAssembly with SIMD and module workers: ${BROWSERS} will work`);
-  keepOffline(startEngine());
   const reload = 'Check the connection and reload the page';
   let init;
   try {
@@ -76,11 +75,16 @@ async function start() {
   }
   let wasm;
   try {
-    wasm = await fetch(boot.dataset.wasm);
+    const response = await fetch(boot.dataset.wasm);
+    if (!response.ok) return refuse(`The app's WebAssembly ${boot.dataset.wasm} could not be fetched (HTTP ${response.status})`, reload);
+    wasm = await response.arrayBuffer();
   } catch (e) {
     return refuse(`The app's WebAssembly ${boot.dataset.wasm} could not be fetched (${e.message || e})`, reload);
   }
-  if (!wasm.ok) return refuse(`The app's WebAssembly ${boot.dataset.wasm} could not be fetched (HTTP ${wasm.status})`, reload);
+  // The page's bytes come first, with the whole bandwidth (on a slow link, downloading both at
+  // once made the page interactive later); the engine's download then runs while the page
+  // compiles and starts.
+  keepOffline(startEngine());
   try {
     await init({ module_or_path: wasm });
   } catch (e) {
