@@ -5,6 +5,7 @@ const BROWSERS = 'Chrome or Edge 91 or later, Firefox 114 or later, or Safari 16
 const boot = document.getElementById('motif-boot');
 
 function refuse(problem, advice) {
+  if (window.motifEngine) window.motifEngine.worker.terminate();
   const box = document.createElement('div');
   box.className = 'boot-error';
   box.setAttribute('role', 'alert');
@@ -37,6 +38,31 @@ function missing() {
   return null;
 }
 
+// The engine's worker starts before the page's bundle does, so that the engine downloads and
+// compiles while the page compiles and starts. The page takes it from window.motifEngine
+// (src/app/client.rs) with the events it fired until then, which these handlers keep for it.
+function startEngine() {
+  const worker = new Worker(new URL('worker.js', import.meta.url), { type: 'module' });
+  const early = [];
+  worker.onmessage = worker.onerror = function (event) { early.push(event); };
+  window.motifEngine = { worker: worker, early: early };
+  return worker;
+}
+
+// The optimised site names its service worker (www/sw.js) in index.html; it is registered once
+// the engine has loaded, so that the copies it keeps for offline use do not compete with the
+// first load's downloads. The development and test page names none (scripts/dev-page.sh).
+function keepOffline(engine) {
+  const sw = document.querySelector('meta[name="motif-service-worker"]');
+  // A page it serves already has it: the browser checks for a new build on each visit itself.
+  if (!sw || !('serviceWorker' in navigator) || navigator.serviceWorker.controller) return;
+  engine.addEventListener('message', function () {
+    navigator.serviceWorker.register(new URL(sw.content, document.baseURI)).catch(function (e) {
+      console.warn(`Motif will not open offline: its service worker did not register (${e.message || e})`);
+    });
+  }, { once: true });
+}
+
 async function start() {
   const problem = missing();
   if (problem) return refuse(problem, `Motif needs WebAssembly with SIMD and module workers: ${BROWSERS} will work`);
@@ -49,11 +75,16 @@ async function start() {
   }
   let wasm;
   try {
-    wasm = await fetch(boot.dataset.wasm);
+    const response = await fetch(boot.dataset.wasm);
+    if (!response.ok) return refuse(`The app's WebAssembly ${boot.dataset.wasm} could not be fetched (HTTP ${response.status})`, reload);
+    wasm = await response.arrayBuffer();
   } catch (e) {
     return refuse(`The app's WebAssembly ${boot.dataset.wasm} could not be fetched (${e.message || e})`, reload);
   }
-  if (!wasm.ok) return refuse(`The app's WebAssembly ${boot.dataset.wasm} could not be fetched (HTTP ${wasm.status})`, reload);
+  // The page's bytes come first, with the whole bandwidth (on a slow link, downloading both at
+  // once made the page interactive later); the engine's download then runs while the page
+  // compiles and starts.
+  keepOffline(startEngine());
   try {
     await init({ module_or_path: wasm });
   } catch (e) {
