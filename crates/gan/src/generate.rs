@@ -48,11 +48,10 @@ impl Gan {
     /// Levels beyond those trained are filled by linear resampling, so a model from a cancelled
     /// run still gives the right length.
     ///
-    /// An expansion from noise runs `edge_margin` frames longer at each end and the margins are
+    /// A generation from noise runs `edge_margin` frames longer at each end and the margins are
     /// cut off: the generators know where a sequence ends (padding), and in training the clip's
     /// ends were always its first and last poses, so without the margin samples tend to open and
-    /// close on them (benches/quality.rs: "ends copied"). Not for summaries: in a short output the
-    /// margins are where the clip's first and last moves come from, and coverage drops.
+    /// close on them (benches/quality.rs: "ends copied"), and a summary, all ends, held still.
     pub async fn generate_features(
         &self,
         device: &Device,
@@ -216,22 +215,25 @@ mod tests {
     use burn::prelude::*;
 
     /// A clip of many smooth channels: enough input noise dimensions for a generator to memorise
-    /// its reconstruction noise if every channel draws its own.
-    fn waves(frames: usize, channels: usize) -> TrainData {
+    /// its reconstruction noise if every channel draws its own. It holds its first and last pose
+    /// for `hold` frames, as captured clips often do.
+    fn waves(frames: usize, channels: usize, hold: usize) -> TrainData {
         let data = (0..frames)
-            .flat_map(|t| (0..channels).map(move |c| (t as f32 * (0.15 + 0.04 * c as f32) + c as f32).sin()))
+            .map(|t| t.clamp(hold, frames - 1 - hold) as f32)
+            .flat_map(|t| (0..channels).map(move |c| (t * (0.15 + 0.04 * c as f32) + c as f32).sin()))
             .collect();
         TrainData { frames, channels, data, contact: None, rotation_channels: 0 }
     }
 
-    #[test]
-    fn samples_from_fresh_noise_keep_the_originals_motion() {
-        // Regression: with independent noise per channel the coarsest generator learnt z* → clip
-        // and mapped any other noise to nearly the mean pose, so samples barely moved.
+    /// How fast samples of `out` frames move, over the clip's own frame-to-frame change after the
+    /// coarsest level (what a perfect coarsest level gives), from a model whose coarsest level
+    /// alone is trained. Mean over six seeds.
+    fn pace(frames: usize, hold: usize, out: usize) -> f32 {
         let device = Device::flex();
-        let (frames, channels) = (60, 32);
+        let channels = 32;
+        let clip = || waves(frames, channels, hold);
         let config = Config { hidden: vec![32, 32, 32], iterations: 100, coarsest_ratio: 0.4, ..Config::preset(Preset::Fast) };
-        let mut trainer = Trainer::new(waves(frames, channels), config, &device).unwrap();
+        let mut trainer = Trainer::new(clip(), config, &device).unwrap();
         while trainer.progress().level < 1 {
             pollster::block_on(trainer.step(20)).unwrap();
         }
@@ -241,17 +243,28 @@ mod tests {
             let steps: Vec<f32> = (channels..v.len()).map(|i| v[i] - v[i - channels]).collect();
             (steps.iter().map(|d| d * d).sum::<f32>() / steps.len() as f32).sqrt()
         };
-        // What a perfect coarsest level gives: the clip brought down to its length and back up.
         let coarse = gan.lengths[0];
-        let cm = pyramid::to_channel_major(&waves(frames, channels).data, frames, channels);
+        let cm = pyramid::to_channel_major(&clip().data, frames, channels);
         let round_trip = pyramid::resample(&pyramid::resample(&cm, channels, frames, coarse), channels, coarse, frames);
         let original = step_rms(&pyramid::to_frame_major(&round_trip, frames, channels));
-        let mut ratio = 0.0;
-        for seed in 0..6 {
-            let out = pollster::block_on(gan.generate_features(&device, frames, 100 + seed, 0)).unwrap();
-            ratio += step_rms(&out) / original / 6.0;
-        }
+        let sample = |seed: u64| pollster::block_on(gan.generate_features(&device, out, 100 + seed, 0)).unwrap();
+        (0..6).map(|seed| step_rms(&sample(seed))).sum::<f32>() / 6.0 / original
+    }
+
+    #[test]
+    fn samples_from_fresh_noise_keep_the_originals_motion() {
+        // Regression: with independent noise per channel the coarsest generator learnt z* → clip
+        // and mapped any other noise to nearly the mean pose, so samples barely moved.
+        let ratio = pace(60, 0, 60);
         assert!(ratio > 0.6, "samples move at {ratio:.2} of the original's frame-to-frame change");
+    }
+
+    #[test]
+    fn summaries_move_at_the_clips_pace() {
+        // Regression: a summary ran without end margins, so every frame of its coarsest level was
+        // within the generator's view of an end, where the clip holds still (0.66 then, 0.79 now).
+        let ratio = pace(80, 12, 40);
+        assert!(ratio > 0.72, "a half-length sample moves at {ratio:.2} of the original's frame-to-frame change");
     }
 
     #[test]
@@ -262,7 +275,7 @@ mod tests {
         let (frames, channels) = (40, 8);
         let config =
             Config { hidden: vec![16, 16], iterations: 10, coarsest_ratio: 0.5, growth: 1.5, ..Config::preset(Preset::Tiny) };
-        let mut trainer = Trainer::new(waves(frames, channels), config, &device).unwrap();
+        let mut trainer = Trainer::new(waves(frames, channels, 0), config, &device).unwrap();
         while !trainer.is_done() {
             pollster::block_on(trainer.step(50)).unwrap();
         }

@@ -36,11 +36,10 @@ pub fn edge_margin(lengths: &[usize], layers: usize) -> usize {
     ((layers * PAD) as f64 * finest as f64 / lengths[0] as f64).ceil() as usize
 }
 
-/// The length a generation of `frames` from noise runs at: an expansion runs [`edge_margin`]
-/// longer at each end (cut off afterwards).
+/// The length a generation of `frames` from noise runs at: [`edge_margin`] longer at each end
+/// (cut off afterwards).
 pub fn generated_frames(lengths: &[usize], layers: usize, frames: usize) -> usize {
-    let margin = if frames > *lengths.last().unwrap() { edge_margin(lengths, layers) } else { 0 };
-    frames + 2 * margin
+    frames + 2 * edge_margin(lengths, layers)
 }
 
 /// Where each of the `to` output frames of a `from → to` linear resampling in time reads: two
