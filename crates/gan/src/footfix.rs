@@ -5,7 +5,7 @@
 //! as it swings in the clip. Runs on the host in milliseconds.
 
 use glam::{Quat, Vec3};
-use motif_motion::contacts::{PLANT_TOLERANCE, floor_heights, legs_of};
+use motif_motion::contacts::{PLANT_TOLERANCE, floor_heights, legs_of, standing};
 use motif_motion::locks::smoothstep;
 use motif_motion::{Motion, ik};
 
@@ -24,6 +24,13 @@ const SKIM_SPEED: f32 = 0.02;
 /// How fast a lifted foot rises: its arch is this many times a sine, capped at the swing's peak
 /// (a foot leaves the floor before it moves on, as a clean step does).
 const ARCH_STEEPNESS: f32 = 2.0;
+
+/// How much further from its floor, and how much faster, than a standing foot a foot may be
+/// for the generator's contact label on it to be trusted. A stance the generator lets slide is
+/// faster than a standing foot but slower than a swing (2× the speed dropped the hexapod's good
+/// labels; 4× kept the quadruped's bad ones).
+const LABEL_HEIGHT_SLACK: f32 = 2.0;
+const LABEL_SPEED_SLACK: f32 = 3.0;
 
 /// What the fix takes from the clip a result was made from: per foot, the floor it stands on and
 /// how high it lifts between plants.
@@ -81,6 +88,20 @@ impl Ground {
             .collect();
         Ground { up, floors, swing_peaks, longest_swing: longest as f64 * clip.frame_time }
     }
+}
+
+/// Row-major `frames × feet`: where `motion`'s feet are to be held. Wherever a foot stands on its
+/// floor in `ground` (within [`PLANT_TOLERANCE`], slower than `speed` skeleton heights per second),
+/// and where `labels` (the generator's contact channels, same shape) say it is down while it is
+/// within [`LABEL_HEIGHT_SLACK`] and [`LABEL_SPEED_SLACK`] times that of standing: a label on a foot that swings low and fast is
+/// the generator's error (a quadruped's front paw labelled down in 90 % of the frames), and
+/// holding it would leave the paw gliding where the swing lift clears it.
+pub fn held_contacts(motion: &Motion, feet: &[usize], labels: &[bool], ground: &Ground, speed: f32) -> Vec<bool> {
+    let slack = (LABEL_HEIGHT_SLACK - 1.0) * PLANT_TOLERANCE * motion.skeleton.height();
+    let raised: Vec<f32> = ground.floors.iter().map(|floor| floor + slack).collect();
+    let near = standing(motion, feet, &raised, ground.up, LABEL_SPEED_SLACK * speed);
+    let stands = standing(motion, feet, &ground.floors, ground.up, speed);
+    labels.iter().zip(near).zip(stands).map(|((&label, near), stands)| (label && near) || stands).collect()
 }
 
 /// Fixes `motion` in place. `contacts` is `frames × feet.len()`, row-major; each foot must have
@@ -427,35 +448,41 @@ mod tests {
         }
     }
 
+    /// A synthetic creature's clip, its feet, their contact labels, its ground, and the same gait
+    /// with every swing flattened: the ankle goes forward a tolerance's half above the floor, as
+    /// a generator that blurs its steps gives it.
+    fn skimming(kind: Creature) -> (Motion, Vec<usize>, Vec<bool>, Ground, Motion) {
+        let clip = creature::generate(kind, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap().motion;
+        let feet = find_feet_in(&clip);
+        let contacts = contact_labels(&clip, &feet, FeatureOptions::default().contact_speed);
+        let ground = Ground::of(&clip, &feet);
+        let (n, up, height) = (clip.skeleton.len(), clip.up_axis(), clip.skeleton.height());
+        let (world_rot, world_pos) = clip.world_transforms();
+        let mut skimming = clip.clone();
+        for leg in legs_of(&clip.skeleton, &feet) {
+            let (ankle, k) = (leg[0], feet.iter().position(|&f| f == leg[0]).unwrap());
+            let chain = leg_chain(&clip, ankle).unwrap();
+            for t in (0..clip.frames()).filter(|&t| !contacts[t * feet.len() + k]) {
+                let pose = Pose { rotations: &world_rot[t * n..(t + 1) * n], positions: &world_pos[t * n..(t + 1) * n] };
+                let mut low = pose.positions[ankle];
+                low[up] = ground.floors[k] + 0.5 * PLANT_TOLERANCE * height;
+                let local = match chain.len() > 3 {
+                    true => longer_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
+                    false => two_bone_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
+                };
+                for (&j, q) in chain.iter().zip(local) {
+                    skimming.rotations[t * n + j] = q;
+                }
+            }
+        }
+        (clip, feet, contacts, ground, skimming)
+    }
+
     #[test]
     fn feet_that_skim_the_floor_between_plants_are_lifted() {
         use motif_metrics::foot_skating_per_leg;
         for kind in Creature::ALL {
-            let clip = creature::generate(kind, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap().motion;
-            let feet = find_feet_in(&clip);
-            let contacts = contact_labels(&clip, &feet, FeatureOptions::default().contact_speed);
-            let ground = Ground::of(&clip, &feet);
-            // The same gait with every swing flattened: the ankle goes forward a tolerance's
-            // half above the floor, as a generator that blurs its steps gives it.
-            let (n, up, height) = (clip.skeleton.len(), clip.up_axis(), clip.skeleton.height());
-            let (world_rot, world_pos) = clip.world_transforms();
-            let mut skimming = clip.clone();
-            for leg in legs_of(&clip.skeleton, &feet) {
-                let (ankle, k) = (leg[0], feet.iter().position(|&f| f == leg[0]).unwrap());
-                let chain = leg_chain(&clip, ankle).unwrap();
-                for t in (0..clip.frames()).filter(|&t| !contacts[t * feet.len() + k]) {
-                    let pose = Pose { rotations: &world_rot[t * n..(t + 1) * n], positions: &world_pos[t * n..(t + 1) * n] };
-                    let mut low = pose.positions[ankle];
-                    low[up] = ground.floors[k] + 0.5 * PLANT_TOLERANCE * height;
-                    let local = match chain.len() > 3 {
-                        true => longer_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
-                        false => two_bone_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
-                    };
-                    for (&j, q) in chain.iter().zip(local) {
-                        skimming.rotations[t * n + j] = q;
-                    }
-                }
-            }
+            let (clip, feet, contacts, ground, skimming) = skimming(kind);
             let mut fixed = skimming.clone();
             fix_foot_skate(&mut fixed, &feet, &contacts, &ground);
             let [before, after] = [&skimming, &fixed].map(|m| foot_skating_per_leg(&clip, m));
@@ -463,6 +490,28 @@ mod tests {
                 eprintln!("{kind:?} leg {leg:?}: skate {before:.3} -> {after:.2e} heights/s");
                 assert!(*before > 0.1 && *after < 0.01, "{kind:?} leg {leg:?}: {before} -> {after}");
             }
+        }
+    }
+
+    #[test]
+    fn a_foot_labelled_down_while_it_swings_low_is_lifted() {
+        use motif_metrics::foot_skating_per_leg;
+        for kind in Creature::ALL {
+            let (clip, feet, contacts, ground, skimming) = skimming(kind);
+            // The generator labels the toe of one leg down in every frame, as it did the
+            // quadruped's front digits: the leg is never free, so without a check of the label
+            // its low swing glides.
+            let leg = legs_of(&clip.skeleton, &feet).swap_remove(0);
+            let toe = feet.iter().position(|&f| f == *leg.last().unwrap()).unwrap();
+            let labels: Vec<bool> = contacts.iter().enumerate().map(|(i, &on)| on || i % feet.len() == toe).collect();
+            let held = held_contacts(&skimming, &feet, &labels, &ground, FeatureOptions::default().contact_speed);
+            let [trusted, checked] = [&labels, &held].map(|contacts| {
+                let mut fixed = skimming.clone();
+                fix_foot_skate(&mut fixed, &feet, contacts, &ground);
+                foot_skating_per_leg(&clip, &fixed).swap_remove(0).1
+            });
+            eprintln!("{kind:?} leg {leg:?}, its toe labelled down throughout: skate {trusted:.2e} -> {checked:.2e} heights/s");
+            assert!(checked < 0.25 * trusted, "{kind:?} leg {leg:?}: {trusted} -> {checked}");
         }
     }
 

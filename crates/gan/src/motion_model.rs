@@ -4,14 +4,13 @@
 use super::bytes::{ModelError, Reader, Writer};
 use super::contact::{ContactLayout, FootChain, Rotation};
 use super::drift::keep_root_in_range;
-use super::footfix::{Ground, fix_foot_skate};
+use super::footfix::{Ground, fix_foot_skate, held_contacts};
 use super::model::Gan;
 use super::support::follow_supporting_feet;
 use super::train::TrainData;
 use burn::prelude::*;
 use glam::{Quat, Vec3};
 use motif_bvh::{Channel, Joint};
-use motif_motion::contacts::standing;
 use motif_motion::features::{FeatureOptions, Features};
 use motif_motion::locks::{self, Constraints, Pin};
 use motif_motion::rotation::quat_to_6d;
@@ -254,20 +253,16 @@ impl Model {
         let mut out = self.at_input_rate(self.features.decode(&data, work), frames);
         if options.foot_fix && !layout.feet.is_empty() {
             let feet = layout.feet.len();
-            // Held: where the network says a foot is down, and wherever a foot stands on the
-            // clip's floor, slow, whatever the network's label says.
             let ground = Ground::of(&self.features.template, &layout.feet);
-            let floors = &ground.floors;
-            follow_supporting_feet(&mut out, &layout.feet, floors, layout.up);
-            let standing = standing(&out, &layout.feet, floors, layout.up, self.options.contact_speed);
-            let contacts: Vec<bool> = (0..frames)
+            follow_supporting_feet(&mut out, &layout.feet, &ground.floors, layout.up);
+            let labels: Vec<bool> = (0..frames)
                 .flat_map(|i| {
                     let t = if frames < 2 { 0 } else { (i as f64 * (work - 1) as f64 / (frames - 1) as f64).round() as usize };
                     let row = &data[t * c..(t + 1) * c];
-                    let standing = &standing[i * feet..(i + 1) * feet];
-                    (0..feet).map(move |n| row[layout.contacts + n] > 0.5 || standing[n])
+                    (0..feet).map(move |n| row[layout.contacts + n] > 0.5)
                 })
                 .collect();
+            let contacts = held_contacts(&out, &layout.feet, &labels, &ground, self.options.contact_speed);
             fix_foot_skate(&mut out, &layout.feet, &contacts, &ground);
         }
         Ok(out)
