@@ -77,7 +77,7 @@ pub fn keep_root_in_range(data: &mut [f32], channels: usize, root: [usize; 2], o
 }
 
 /// Moving average with edge replication.
-fn box_blur(v: &[f32], half: usize) -> Vec<f32> {
+pub(crate) fn box_blur(v: &[f32], half: usize) -> Vec<f32> {
     let n = v.len() as isize;
     (0..n)
         .map(|i| {

@@ -2,8 +2,10 @@
 //! position with leg IK ([`motif_motion::ik`]: two-bone for hip, knee and ankle, FABRIK for longer
 //! legs), blending in and out with a smoothstep over a few frames; a toe held below a moving ankle
 //! turns the ankle to stay put. Between two plants, a foot that skims the floor is lifted as high
-//! as it swings in the clip. Runs on the host in milliseconds.
+//! as it swings in the clip, along a sine arch, the lift smoothed over a few frames. Runs on the
+//! host in milliseconds.
 
+use super::drift::box_blur;
 use glam::{Quat, Vec3};
 use motif_motion::contacts::{PLANT_TOLERANCE, floor_heights, legs_of, standing};
 use motif_motion::locks::smoothstep;
@@ -21,9 +23,8 @@ const FABRIK_TOLERANCE: f32 = 1e-4;
 /// clean plant-and-lift gait slides at ≈ 0 (the synthetic creatures: 1e-6).
 const SKIM_SPEED: f32 = 0.02;
 
-/// How fast a lifted foot rises: its arch is this many times a sine, capped at the swing's peak
-/// (a foot leaves the floor before it moves on, as a clean step does).
-const ARCH_STEEPNESS: f32 = 2.0;
+/// Seconds over which a swing's lift is smoothed ([`smoothed_lifts`]).
+const LIFT_SMOOTHING: f64 = 2.0 / 30.0;
 
 /// How much further from its floor, and how much faster, than a standing foot a foot may be
 /// for the generator's contact label on it to be trusted. A stance the generator lets slide is
@@ -128,13 +129,15 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
         // is held whole, not only at the ankle.
         let toes: Vec<Vec<Option<Plant>>> =
             leg[1..].iter().map(|&toe| plant_targets(&on[0], |t| world_pos[t * n + toe])).collect();
+        let mut targets: Vec<Option<(Vec3, Quat)>> = vec![None; frames];
+        let mut lifts = vec![0.0f32; frames];
         for t in 0..frames {
             let at = |j: usize| t * n + j;
             let held = plants[0][t].map(|p| world_pos[at(ankle)].lerp(p.position, p.weight));
             if held.is_none() && least[0][t] == f32::NEG_INFINITY {
                 continue;
             }
-            let mut desired = held.unwrap_or(world_pos[at(ankle)]);
+            let desired = held.unwrap_or(world_pos[at(ankle)]);
             // The ankle turns to point each toe where it stood.
             let mut ankle_world = world_rot[at(ankle)];
             for (&toe, plant) in leg[1..].iter().zip(&toes) {
@@ -147,12 +150,18 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
             }
             // Then up, as far as the lowest-reaching foot of the leg needs.
             let turn = ankle_world * world_rot[at(ankle)].inverse();
-            let lift = leg
+            lifts[t] = leg
                 .iter()
                 .zip(&least)
                 .map(|(&j, least)| least[t] - (desired + turn * (world_pos[at(j)] - world_pos[at(ankle)]))[ground.up])
                 .fold(0.0, f32::max);
-            desired[ground.up] += lift;
+            targets[t] = Some((desired, ankle_world));
+        }
+        let lifts = smoothed_lifts(&lifts, (LIFT_SMOOTHING / motion.frame_time).round().max(1.0) as usize);
+        for t in 0..frames {
+            let Some((mut desired, ankle_world)) = targets[t] else { continue };
+            let at = |j: usize| t * n + j;
+            desired[ground.up] += lifts[t];
             let pose = Pose { rotations: &world_rot[at(0)..at(n)], positions: &world_pos[at(0)..at(n)] };
             let local = match chain.len() > 3 {
                 true => longer_leg_ik(motion, &chain, pose, desired, ankle_world),
@@ -165,8 +174,15 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
     }
 }
 
+/// `lifts` (per frame, how far a leg is raised) averaged twice over `radius` frames each side, and
+/// never below the frame's own. Raw, the lift kinks wherever the arch meets the foot's own path,
+/// and the whole leg jerks with it; the arch is low next to a plant, so little reaches into one.
+fn smoothed_lifts(lifts: &[f32], radius: usize) -> Vec<f32> {
+    box_blur(&box_blur(lifts, radius), radius).into_iter().zip(lifts).map(|(smooth, &raw)| smooth.max(raw)).collect()
+}
+
 /// Per foot of `leg` (in its order) and frame, the least height it may have: within each gap
-/// between frames where a foot of the leg is fully planted, a steep arch up to the foot's swing
+/// between frames where a foot of the leg is fully planted, a sine arch up to the foot's swing
 /// peak in the clip, so that it does not skim the floor; `-inf` elsewhere. Gaps longer than twice
 /// the clip's longest step are not steps, and are left alone.
 fn swing_floors(
@@ -208,7 +224,7 @@ fn swing_floors(
                 (true, false) => (i + 1 - gap).min(span / 2),
                 _ => (t - i).min(span / 2),
             };
-            let arch = (ARCH_STEEPNESS * (std::f32::consts::PI * from_plant as f32 / span as f32).sin()).min(1.0);
+            let arch = (std::f32::consts::PI * from_plant as f32 / span as f32).sin();
             for (least, &j) in least.iter_mut().zip(leg) {
                 let k = column(j);
                 least[i] = ground.floors[k] + ground.swing_peaks[k] * arch;
@@ -479,8 +495,8 @@ mod tests {
     }
 
     #[test]
-    fn feet_that_skim_the_floor_between_plants_are_lifted() {
-        use motif_metrics::foot_skating_per_leg;
+    fn feet_that_skim_the_floor_between_plants_are_lifted_smoothly() {
+        use motif_metrics::{evaluate, foot_skating_per_leg};
         for kind in Creature::ALL {
             let (clip, feet, contacts, ground, skimming) = skimming(kind);
             let mut fixed = skimming.clone();
@@ -490,6 +506,12 @@ mod tests {
                 eprintln!("{kind:?} leg {leg:?}: skate {before:.3} -> {after:.2e} heights/s");
                 assert!(*before > 0.1 && *after < 0.01, "{kind:?} leg {leg:?}: {before} -> {after}");
             }
+            // A lift that kinks where it meets the foot's path jerks the whole leg (quadruped and
+            // hexapod: 2.6 and 2.5 times the clip's jitter before the lift was smoothed, 1.5 and 1.1).
+            let jitter = |m: &Motion| evaluate(&clip, m).jitter;
+            let lifted = jitter(&fixed) / jitter(&clip);
+            eprintln!("{kind:?}: jitter {lifted:.2} times the clip's");
+            assert!(lifted < 1.8, "{kind:?}: the lift jerks, {lifted:.2} times the clip's jitter");
         }
     }
 
