@@ -94,15 +94,18 @@ impl Ground {
 /// Row-major `frames × feet`: where `motion`'s feet are to be held. Wherever a foot stands on its
 /// floor in `ground` (within [`PLANT_TOLERANCE`], slower than `speed` skeleton heights per second),
 /// and where `labels` (the generator's contact channels, same shape) say it is down while it is
-/// within [`LABEL_HEIGHT_SLACK`] and [`LABEL_SPEED_SLACK`] times that of standing: a label on a foot that swings low and fast is
-/// the generator's error (a quadruped's front paw labelled down in 90 % of the frames), and
-/// holding it would leave the paw gliding where the swing lift clears it.
+/// within [`LABEL_HEIGHT_SLACK`] and [`LABEL_SPEED_SLACK`] times that of standing: a label on a
+/// foot that swings low and fast is the generator's error (a quadruped's front paw labelled down
+/// in 90 % of the frames), and holding it would leave the paw gliding where the swing lift clears
+/// it. A foot the fix never lifts (its clip slides it on purpose) keeps every label: holding is
+/// all the fix can do for it.
 pub fn held_contacts(motion: &Motion, feet: &[usize], labels: &[bool], ground: &Ground, speed: f32) -> Vec<bool> {
     let slack = (LABEL_HEIGHT_SLACK - 1.0) * PLANT_TOLERANCE * motion.skeleton.height();
     let raised: Vec<f32> = ground.floors.iter().map(|floor| floor + slack).collect();
     let near = standing(motion, feet, &raised, ground.up, LABEL_SPEED_SLACK * speed);
     let stands = standing(motion, feet, &ground.floors, ground.up, speed);
-    labels.iter().zip(near).zip(stands).map(|((&label, near), stands)| (label && near) || stands).collect()
+    let lifted = |i: usize| ground.swing_peaks[i % feet.len()] > 0.0;
+    (0..labels.len()).map(|i| (labels[i] && (near[i] || !lifted(i))) || stands[i]).collect()
 }
 
 /// Fixes `motion` in place. `contacts` is `frames × feet.len()`, row-major; each foot must have
@@ -542,7 +545,11 @@ mod tests {
         let Some(text) = motif_testdata::text("rokoko_jesse_dance.bvh") else { return };
         let dance = Motion::from_bvh(&motif_bvh::read(&text).unwrap());
         let feet = find_feet_in(&dance);
-        assert!(Ground::of(&dance, &feet).swing_peaks.iter().all(|&p| p == 0.0));
+        let ground = Ground::of(&dance, &feet);
+        assert!(ground.swing_peaks.iter().all(|&p| p == 0.0));
+        // Nor are its labels second-guessed: the foot fix holds wherever the generator says.
+        let labels = vec![true; dance.frames() * feet.len()];
+        assert_eq!(held_contacts(&dance, &feet, &labels, &ground, FeatureOptions::default().contact_speed), labels);
     }
 
     #[test]
