@@ -2,10 +2,12 @@
 //! position with leg IK ([`motif_motion::ik`]: two-bone for hip, knee and ankle, FABRIK for longer
 //! legs), blending in and out with a smoothstep over a few frames; a toe held below a moving ankle
 //! turns the ankle to stay put. Between two plants, a foot that skims the floor is lifted as high
-//! as it swings in the clip. Runs on the host in milliseconds.
+//! as it swings in the clip, along a sine arch, the lift smoothed over a few frames. Runs on the
+//! host in milliseconds.
 
+use super::drift::box_blur;
 use glam::{Quat, Vec3};
-use motif_motion::contacts::{PLANT_TOLERANCE, floor_heights, legs_of};
+use motif_motion::contacts::{PLANT_TOLERANCE, floor_heights, legs_of, standing};
 use motif_motion::locks::smoothstep;
 use motif_motion::{Motion, ik};
 
@@ -21,9 +23,15 @@ const FABRIK_TOLERANCE: f32 = 1e-4;
 /// clean plant-and-lift gait slides at ≈ 0 (the synthetic creatures: 1e-6).
 const SKIM_SPEED: f32 = 0.02;
 
-/// How fast a lifted foot rises: its arch is this many times a sine, capped at the swing's peak
-/// (a foot leaves the floor before it moves on, as a clean step does).
-const ARCH_STEEPNESS: f32 = 2.0;
+/// Seconds over which a swing's lift is smoothed ([`smoothed_lifts`]).
+const LIFT_SMOOTHING: f64 = 2.0 / 30.0;
+
+/// How much further from its floor, and how much faster, than a standing foot a foot may be
+/// for the generator's contact label on it to be trusted. A stance the generator lets slide is
+/// faster than a standing foot but slower than a swing (2× the speed dropped the hexapod's good
+/// labels; 4× kept the quadruped's bad ones).
+const LABEL_HEIGHT_SLACK: f32 = 2.0;
+const LABEL_SPEED_SLACK: f32 = 3.0;
 
 /// What the fix takes from the clip a result was made from: per foot, the floor it stands on and
 /// how high it lifts between plants.
@@ -83,6 +91,23 @@ impl Ground {
     }
 }
 
+/// Row-major `frames × feet`: where `motion`'s feet are to be held. Wherever a foot stands on its
+/// floor in `ground` (within [`PLANT_TOLERANCE`], slower than `speed` skeleton heights per second),
+/// and where `labels` (the generator's contact channels, same shape) say it is down while it is
+/// within [`LABEL_HEIGHT_SLACK`] and [`LABEL_SPEED_SLACK`] times that of standing: a label on a
+/// foot that swings low and fast is the generator's error (a quadruped's front paw labelled down
+/// in 90 % of the frames), and holding it would leave the paw gliding where the swing lift clears
+/// it. A foot the fix never lifts (its clip slides it on purpose) keeps every label: holding is
+/// all the fix can do for it.
+pub fn held_contacts(motion: &Motion, feet: &[usize], labels: &[bool], ground: &Ground, speed: f32) -> Vec<bool> {
+    let slack = (LABEL_HEIGHT_SLACK - 1.0) * PLANT_TOLERANCE * motion.skeleton.height();
+    let raised: Vec<f32> = ground.floors.iter().map(|floor| floor + slack).collect();
+    let near = standing(motion, feet, &raised, ground.up, LABEL_SPEED_SLACK * speed);
+    let stands = standing(motion, feet, &ground.floors, ground.up, speed);
+    let lifted = |i: usize| ground.swing_peaks[i % feet.len()] > 0.0;
+    (0..labels.len()).map(|i| (labels[i] && (near[i] || !lifted(i))) || stands[i]).collect()
+}
+
 /// Fixes `motion` in place. `contacts` is `frames × feet.len()`, row-major; each foot must have
 /// a leg of two bones or more above it ([`leg_chain`]) for the IK, others are left alone.
 /// `ground` is [`Ground::of`] the clip `motion` was made from, on the same `feet`.
@@ -107,13 +132,15 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
         // is held whole, not only at the ankle.
         let toes: Vec<Vec<Option<Plant>>> =
             leg[1..].iter().map(|&toe| plant_targets(&on[0], |t| world_pos[t * n + toe])).collect();
+        let mut targets: Vec<Option<(Vec3, Quat)>> = vec![None; frames];
+        let mut lifts = vec![0.0f32; frames];
         for t in 0..frames {
             let at = |j: usize| t * n + j;
             let held = plants[0][t].map(|p| world_pos[at(ankle)].lerp(p.position, p.weight));
             if held.is_none() && least[0][t] == f32::NEG_INFINITY {
                 continue;
             }
-            let mut desired = held.unwrap_or(world_pos[at(ankle)]);
+            let desired = held.unwrap_or(world_pos[at(ankle)]);
             // The ankle turns to point each toe where it stood.
             let mut ankle_world = world_rot[at(ankle)];
             for (&toe, plant) in leg[1..].iter().zip(&toes) {
@@ -126,12 +153,18 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
             }
             // Then up, as far as the lowest-reaching foot of the leg needs.
             let turn = ankle_world * world_rot[at(ankle)].inverse();
-            let lift = leg
+            lifts[t] = leg
                 .iter()
                 .zip(&least)
                 .map(|(&j, least)| least[t] - (desired + turn * (world_pos[at(j)] - world_pos[at(ankle)]))[ground.up])
                 .fold(0.0, f32::max);
-            desired[ground.up] += lift;
+            targets[t] = Some((desired, ankle_world));
+        }
+        let lifts = smoothed_lifts(&lifts, (LIFT_SMOOTHING / motion.frame_time).round().max(1.0) as usize);
+        for t in 0..frames {
+            let Some((mut desired, ankle_world)) = targets[t] else { continue };
+            let at = |j: usize| t * n + j;
+            desired[ground.up] += lifts[t];
             let pose = Pose { rotations: &world_rot[at(0)..at(n)], positions: &world_pos[at(0)..at(n)] };
             let local = match chain.len() > 3 {
                 true => longer_leg_ik(motion, &chain, pose, desired, ankle_world),
@@ -144,8 +177,15 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
     }
 }
 
+/// `lifts` (per frame, how far a leg is raised) averaged twice over `radius` frames each side, and
+/// never below the frame's own. Raw, the lift kinks wherever the arch meets the foot's own path,
+/// and the whole leg jerks with it; the arch is low next to a plant, so little reaches into one.
+fn smoothed_lifts(lifts: &[f32], radius: usize) -> Vec<f32> {
+    box_blur(&box_blur(lifts, radius), radius).into_iter().zip(lifts).map(|(smooth, &raw)| smooth.max(raw)).collect()
+}
+
 /// Per foot of `leg` (in its order) and frame, the least height it may have: within each gap
-/// between frames where a foot of the leg is fully planted, a steep arch up to the foot's swing
+/// between frames where a foot of the leg is fully planted, a sine arch up to the foot's swing
 /// peak in the clip, so that it does not skim the floor; `-inf` elsewhere. Gaps longer than twice
 /// the clip's longest step are not steps, and are left alone.
 fn swing_floors(
@@ -187,7 +227,7 @@ fn swing_floors(
                 (true, false) => (i + 1 - gap).min(span / 2),
                 _ => (t - i).min(span / 2),
             };
-            let arch = (ARCH_STEEPNESS * (std::f32::consts::PI * from_plant as f32 / span as f32).sin()).min(1.0);
+            let arch = (std::f32::consts::PI * from_plant as f32 / span as f32).sin();
             for (least, &j) in least.iter_mut().zip(leg) {
                 let k = column(j);
                 least[i] = ground.floors[k] + ground.swing_peaks[k] * arch;
@@ -427,35 +467,41 @@ mod tests {
         }
     }
 
-    #[test]
-    fn feet_that_skim_the_floor_between_plants_are_lifted() {
-        use motif_metrics::foot_skating_per_leg;
-        for kind in Creature::ALL {
-            let clip = creature::generate(kind, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap().motion;
-            let feet = find_feet_in(&clip);
-            let contacts = contact_labels(&clip, &feet, FeatureOptions::default().contact_speed);
-            let ground = Ground::of(&clip, &feet);
-            // The same gait with every swing flattened: the ankle goes forward a tolerance's
-            // half above the floor, as a generator that blurs its steps gives it.
-            let (n, up, height) = (clip.skeleton.len(), clip.up_axis(), clip.skeleton.height());
-            let (world_rot, world_pos) = clip.world_transforms();
-            let mut skimming = clip.clone();
-            for leg in legs_of(&clip.skeleton, &feet) {
-                let (ankle, k) = (leg[0], feet.iter().position(|&f| f == leg[0]).unwrap());
-                let chain = leg_chain(&clip, ankle).unwrap();
-                for t in (0..clip.frames()).filter(|&t| !contacts[t * feet.len() + k]) {
-                    let pose = Pose { rotations: &world_rot[t * n..(t + 1) * n], positions: &world_pos[t * n..(t + 1) * n] };
-                    let mut low = pose.positions[ankle];
-                    low[up] = ground.floors[k] + 0.5 * PLANT_TOLERANCE * height;
-                    let local = match chain.len() > 3 {
-                        true => longer_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
-                        false => two_bone_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
-                    };
-                    for (&j, q) in chain.iter().zip(local) {
-                        skimming.rotations[t * n + j] = q;
-                    }
+    /// A synthetic creature's clip, its feet, their contact labels, its ground, and the same gait
+    /// with every swing flattened: the ankle goes forward a tolerance's half above the floor, as
+    /// a generator that blurs its steps gives it.
+    fn skimming(kind: Creature) -> (Motion, Vec<usize>, Vec<bool>, Ground, Motion) {
+        let clip = creature::generate(kind, &motif_demo::Options { seconds: 10.0, seed: 1 }).unwrap().motion;
+        let feet = find_feet_in(&clip);
+        let contacts = contact_labels(&clip, &feet, FeatureOptions::default().contact_speed);
+        let ground = Ground::of(&clip, &feet);
+        let (n, up, height) = (clip.skeleton.len(), clip.up_axis(), clip.skeleton.height());
+        let (world_rot, world_pos) = clip.world_transforms();
+        let mut skimming = clip.clone();
+        for leg in legs_of(&clip.skeleton, &feet) {
+            let (ankle, k) = (leg[0], feet.iter().position(|&f| f == leg[0]).unwrap());
+            let chain = leg_chain(&clip, ankle).unwrap();
+            for t in (0..clip.frames()).filter(|&t| !contacts[t * feet.len() + k]) {
+                let pose = Pose { rotations: &world_rot[t * n..(t + 1) * n], positions: &world_pos[t * n..(t + 1) * n] };
+                let mut low = pose.positions[ankle];
+                low[up] = ground.floors[k] + 0.5 * PLANT_TOLERANCE * height;
+                let local = match chain.len() > 3 {
+                    true => longer_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
+                    false => two_bone_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
+                };
+                for (&j, q) in chain.iter().zip(local) {
+                    skimming.rotations[t * n + j] = q;
                 }
             }
+        }
+        (clip, feet, contacts, ground, skimming)
+    }
+
+    #[test]
+    fn feet_that_skim_the_floor_between_plants_are_lifted_smoothly() {
+        use motif_metrics::{evaluate, foot_skating_per_leg};
+        for kind in Creature::ALL {
+            let (clip, feet, contacts, ground, skimming) = skimming(kind);
             let mut fixed = skimming.clone();
             fix_foot_skate(&mut fixed, &feet, &contacts, &ground);
             let [before, after] = [&skimming, &fixed].map(|m| foot_skating_per_leg(&clip, m));
@@ -463,6 +509,34 @@ mod tests {
                 eprintln!("{kind:?} leg {leg:?}: skate {before:.3} -> {after:.2e} heights/s");
                 assert!(*before > 0.1 && *after < 0.01, "{kind:?} leg {leg:?}: {before} -> {after}");
             }
+            // A lift that kinks where it meets the foot's path jerks the whole leg (quadruped and
+            // hexapod: 2.6 and 2.5 times the clip's jitter before the lift was smoothed, 1.5 and 1.1).
+            let jitter = |m: &Motion| evaluate(&clip, m).jitter;
+            let lifted = jitter(&fixed) / jitter(&clip);
+            eprintln!("{kind:?}: jitter {lifted:.2} times the clip's");
+            assert!(lifted < 1.8, "{kind:?}: the lift jerks, {lifted:.2} times the clip's jitter");
+        }
+    }
+
+    #[test]
+    fn a_foot_labelled_down_while_it_swings_low_is_lifted() {
+        use motif_metrics::foot_skating_per_leg;
+        for kind in Creature::ALL {
+            let (clip, feet, contacts, ground, skimming) = skimming(kind);
+            // The generator labels the toe of one leg down in every frame, as it did the
+            // quadruped's front digits: the leg is never free, so without a check of the label
+            // its low swing glides.
+            let leg = legs_of(&clip.skeleton, &feet).swap_remove(0);
+            let toe = feet.iter().position(|&f| f == *leg.last().unwrap()).unwrap();
+            let labels: Vec<bool> = contacts.iter().enumerate().map(|(i, &on)| on || i % feet.len() == toe).collect();
+            let held = held_contacts(&skimming, &feet, &labels, &ground, FeatureOptions::default().contact_speed);
+            let [trusted, checked] = [&labels, &held].map(|contacts| {
+                let mut fixed = skimming.clone();
+                fix_foot_skate(&mut fixed, &feet, contacts, &ground);
+                foot_skating_per_leg(&clip, &fixed).swap_remove(0).1
+            });
+            eprintln!("{kind:?} leg {leg:?}, its toe labelled down throughout: skate {trusted:.2e} -> {checked:.2e} heights/s");
+            assert!(checked < 0.25 * trusted, "{kind:?} leg {leg:?}: {trusted} -> {checked}");
         }
     }
 
@@ -471,7 +545,11 @@ mod tests {
         let Some(text) = motif_testdata::text("rokoko_jesse_dance.bvh") else { return };
         let dance = Motion::from_bvh(&motif_bvh::read(&text).unwrap());
         let feet = find_feet_in(&dance);
-        assert!(Ground::of(&dance, &feet).swing_peaks.iter().all(|&p| p == 0.0));
+        let ground = Ground::of(&dance, &feet);
+        assert!(ground.swing_peaks.iter().all(|&p| p == 0.0));
+        // Nor are its labels second-guessed: the foot fix holds wherever the generator says.
+        let labels = vec![true; dance.frames() * feet.len()];
+        assert_eq!(held_contacts(&dance, &feet, &labels, &ground, FeatureOptions::default().contact_speed), labels);
     }
 
     #[test]
