@@ -115,8 +115,9 @@ impl Gan {
             .collect())
     }
 
-    /// `noise` is the first level's input; the levels above `start` get none. `Levels::capture`, when given, receives each
-    /// trained level's output from `start` on (un-normalised, frame-major).
+    /// `noise` is the first level's input; the levels above `start` get none. `Levels::capture`,
+    /// when given, receives each trained level's output from `start` on (un-normalised,
+    /// frame-major).
     async fn synthesise(
         &self,
         device: &Device,
