@@ -31,7 +31,7 @@ pub fn target_lengths(lengths: &[usize], target: usize) -> Vec<usize> {
 
 /// Output frames within reach of the coarsest generator's view of a sequence end: its receptive
 /// half-width (`PAD` per layer of `layers`) in coarsest frames, brought to the finest level's rate.
-pub fn edge_margin(lengths: &[usize], layers: usize) -> usize {
+fn edge_margin(lengths: &[usize], layers: usize) -> usize {
     let finest = *lengths.last().unwrap();
     ((layers * PAD) as f64 * finest as f64 / lengths[0] as f64).ceil() as usize
 }
