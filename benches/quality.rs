@@ -5,7 +5,7 @@
 //! - `samples` random samples at 2× and 0.5× as shipped (drift control and foot fix on), and at
 //!   2× without them (what the post-processing changes);
 //! - inter-sample diversity between the 2× samples (0 = they copy each other);
-//! - foot skate and jitter over the original's, speed ratio, root drift.
+//! - foot skate and jitter over the original's, speed ratio (mean, and of the fastest joint), root drift.
 //!
 //! Means ± standard deviation over training seeds.
 //!
@@ -14,13 +14,14 @@
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
 //! [engine=gan|match] [preset=balanced] [save=DIR] [key=value ...]`, `save` keeps each trained model; keys as in `Config` (critic, fresh, replay, pool, znoise=
-//! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128).
+//! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128, pace: the pace
+//! check's limit, 0 = off).
 
 mod common;
 
 use burn::prelude::Device;
-use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, Scaling, Trainer};
-use motif_metrics::{Metrics, evaluate, inter_sample_diversity};
+use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, Scaling, Training};
+use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
 use std::sync::Mutex;
@@ -56,6 +57,8 @@ struct Run {
     long_raw: Scores,
     short: Scores,
     inter: f64,
+    /// The pace check's retrains.
+    notes: Vec<String>,
 }
 
 /// Means over samples; foot skate and jitter as multiples of the original's.
@@ -71,6 +74,8 @@ struct Scores {
     skate_h_s: f64,
     jitter: f64,
     speed: f64,
+    /// The fastest joint's mean world speed over the same joint's in the clip.
+    fastest_joint: f64,
     drift: f64,
 }
 
@@ -91,6 +96,7 @@ fn summary(original: &Motion, results: &[Motion]) -> Scores {
         s.skate_h_s += m.foot_skating / n;
         s.jitter += ratio(m.jitter, reference.jitter) / n;
         s.speed += m.speed_ratio / n;
+        s.fastest_joint += fastest_joint(original, result).map_or(f64::NAN, |(_, r)| r) / n;
         s.drift += m.root_drift / n;
     }
     s
@@ -128,11 +134,12 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
     let device = Device::flex();
     let prepared = Prepared::new(original, FeatureOptions::default()).unwrap();
     let cpu = common::cpu_seconds("/proc/thread-self/stat");
-    let mut trainer = Trainer::new(prepared.train_data(), config, &device).unwrap();
-    while !trainer.is_done() {
-        pollster::block_on(trainer.step(50)).unwrap();
+    let mut training = Training::new(prepared, config, &device).unwrap();
+    while !training.is_done() {
+        pollster::block_on(training.step(50)).unwrap();
     }
-    let model: Model = prepared.into_model(trainer.finish().unwrap());
+    let notes = training.notes();
+    let model: Model = training.finish().unwrap();
     if let Some(path) = save {
         std::fs::write(&path, model.to_bytes()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
@@ -151,6 +158,7 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
         long_raw: summary(original, &draw(frames(2.0), false)),
         short: summary(original, &draw(frames(0.5), true)),
         inter: inter_sample_diversity(&long).unwrap_or(f64::NAN),
+        notes,
     }
 }
 
@@ -165,6 +173,7 @@ fn configure(config: &mut Config, key: &str, value: &str) {
         "replay" => config.replay = number(value) as usize,
         "pool" => config.pool = number(value) as usize,
         "lr" => config.learning_rate = number(value),
+        "pace" => config.pace_limit = number(value),
         "rec" => config.lambda_rec = number(value) as f32,
         "contact" => config.lambda_contact = number(value) as f32,
         "znoise" => {
@@ -229,7 +238,7 @@ fn main() {
         loaded.push((name.to_string(), motion));
     }
     type Column = (&'static str, fn(&Run) -> f64);
-    let columns: [Column; 20] = [
+    let columns: [Column; 23] = [
         ("training CPU s", |r| r.train_cpu_s),
         ("floor global div.", |r| r.floor.global),
         ("floor local div.", |r| r.floor.local),
@@ -243,9 +252,12 @@ fn main() {
         ("skate h/s", |r| r.long.skate_h_s),
         ("jitter ×orig", |r| r.long.jitter),
         ("speed", |r| r.long.speed),
+        ("fastest joint", |r| r.long.fastest_joint),
         ("drift", |r| r.long.drift),
         ("2× raw global div.", |r| r.long_raw.global),
         ("raw skate ×orig", |r| r.long_raw.skate),
+        ("raw jitter ×orig", |r| r.long_raw.jitter),
+        ("raw fastest joint", |r| r.long_raw.fastest_joint),
         ("0.5× coverage %", |r| r.short.coverage * 100.0),
         ("0.5× global div.", |r| r.short.global),
         ("0.5× order kept", |r| r.short.order),
@@ -266,6 +278,7 @@ fn main() {
                     };
                     let cells: Vec<String> = columns.iter().map(|(label, f)| format!("{label} {:.2}", f(&r))).collect();
                     println!("{name} seed {seed}: {}", cells.join(", "));
+                    r.notes.iter().for_each(|note| println!("  {name} seed {seed}: {note}"));
                     results.lock().unwrap().push((clip, r));
                 }
             });

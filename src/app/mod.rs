@@ -547,7 +547,7 @@ impl App {
                     self.losses.push(loss);
                 }
                 if let Training::Running { status: shown } = &mut self.training {
-                    *shown = Some(status);
+                    *shown = Some(*status);
                 }
             }
             Reply::Trained { levels, note, bytes } => {

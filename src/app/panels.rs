@@ -143,8 +143,12 @@ fn training(app: &App) -> Html {
                 None => "starting (building the pyramid, compiling GPU kernels) …".into(),
             };
             let fraction = status.as_ref().map(|s| s.fraction).unwrap_or(0.0);
+            let retraining = status.as_ref().and_then(|s| s.retraining.as_ref());
             html! {
                 <div id="train-state" data-state="running">
+                    if let Some(why) = retraining {
+                        <p class="warn" id="retraining">{why}</p>
+                    }
                     <progress id="progress" max="1" value={fraction.to_string()}></progress>
                     <p id="progress-text">{text}</p>
                     { plot }

@@ -5,7 +5,7 @@ use super::eval::read_motion;
 use super::{ConstraintArgs, Failure, Length};
 use burn::prelude::Device;
 use clap::ValueEnum;
-use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Trainer};
+use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Training};
 use motif_methods::Method;
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
@@ -227,10 +227,11 @@ fn train(
         prepared.check_training(&config, limit).map_err(too_big)?;
         prepared.check_generation(&config, frames, limit).map_err(too_big)?;
     }
-    let mut trainer = Trainer::new(prepared.train_data(), config, device).map_err(|e| Failure(e.to_string()))?;
+    let mut training = Training::new(prepared, config, device).map_err(|e| Failure(e.to_string()))?;
+    let trainer = training.trainer();
     check_structure(args.keep_structure, trainer.lengths().len())?;
     if args.verbose {
-        let f = &prepared.features;
+        let f = &training.prepared().features;
         eprintln!(
             "training {} frames × {} channels at {:.1} fps, preset {preset}",
             f.frames,
@@ -242,8 +243,8 @@ fn train(
         }
     }
     let bar = std::io::stderr().is_terminal();
-    while !trainer.is_done() {
-        let p = pollster::block_on(trainer.step(10)).map_err(|e| Failure(e.to_string()))?;
+    while !training.is_done() {
+        let p = pollster::block_on(training.step(10)).map_err(|e| Failure(e.to_string()))?;
         if bar {
             draw(&p);
         }
@@ -251,12 +252,13 @@ fn train(
     if bar {
         eprintln!();
     }
-    let p = trainer.progress();
+    let p = training.trainer().progress();
     if args.verbose {
         eprintln!("trained in {:.1} s ({} restarts)", p.elapsed_s, p.restarts);
     }
-    let gan = trainer.finish().map_err(|e| Failure(e.to_string()))?;
-    Ok(prepared.into_model(gan))
+    // A retrain changes what the user gets: say so even without --verbose.
+    training.notes().iter().for_each(|note| eprintln!("motif: {note}"));
+    training.finish().map_err(|e| Failure(e.to_string()))
 }
 
 /// `--keep-structure` names a level of the pyramid (checked before training, not after).

@@ -56,6 +56,10 @@ pub enum Scaling {
     SharedRotations,
 }
 
+/// Healthy models keep every joint within this multiple of the clip's pace (`cargo bench --bench
+/// quality`, column "raw fastest joint"); a diverged pyramid runs its legs 4–5× as fast.
+pub const PACE_LIMIT: f64 = 2.5;
+
 /// Everything that shapes training. `Config::preset` gives the measured defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
@@ -87,6 +91,9 @@ pub struct Config {
     /// Losses are read back (and checked for divergence) every this many iterations.
     pub check_every: usize,
     pub seed: u64,
+    /// A finished model whose samples move any joint more than this many times as fast as the clip
+    /// is trained again with the next seed ([`crate::training::Training`]); 0 switches the check off.
+    pub pace_limit: f64,
 }
 
 impl Config {
@@ -120,6 +127,8 @@ impl Config {
             scaling: Scaling::PerChannel,
             check_every: 10,
             seed: 0,
+            // Tiny models are rough by design: no check.
+            pace_limit: if preset == Preset::Tiny { 0.0 } else { PACE_LIMIT },
         };
         if preset == Preset::Quality {
             config.fresh_fakes = true;

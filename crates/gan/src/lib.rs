@@ -41,8 +41,10 @@ pub mod pyramid;
 pub mod rng;
 pub mod support;
 pub mod train;
+pub mod training;
 
 pub use config::{Config, Preset, ReconstructionNoise, Scaling};
 pub use model::Gan;
 pub use motion_model::{GenerateOptions, LevelMotion, Model, Prepared};
 pub use train::{Losses, Progress, TrainData, TrainError, Trainer};
+pub use training::{Pace, Training};

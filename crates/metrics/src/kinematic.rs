@@ -7,16 +7,24 @@ use glam::Vec3;
 
 /// Mean speed of every joint over every frame step, units per second.
 pub fn mean_joint_speed(positions: &[Vec3], joints: usize, frame_time: f64) -> f64 {
+    let speeds = joint_speeds(positions, joints, frame_time);
+    speeds.iter().sum::<f64>() / speeds.len().max(1) as f64
+}
+
+/// Each joint's mean speed over every frame step, units per second (0 for fewer than 2 frames).
+pub fn joint_speeds(positions: &[Vec3], joints: usize, frame_time: f64) -> Vec<f64> {
     let frames = positions.len() / joints.max(1);
+    let mut speeds = vec![0.0; joints];
     if frames < 2 {
-        return 0.0;
+        return speeds;
     }
-    let total: f64 = positions
-        .chunks_exact(joints)
-        .zip(positions.chunks_exact(joints).skip(1))
-        .flat_map(|(a, b)| a.iter().zip(b).map(|(p, q)| (*q - *p).length() as f64))
-        .sum();
-    total / ((frames - 1) * joints) as f64 / frame_time
+    for (a, b) in positions.chunks_exact(joints).zip(positions.chunks_exact(joints).skip(1)) {
+        for ((speed, p), q) in speeds.iter_mut().zip(a).zip(b) {
+            *speed += (*q - *p).length() as f64;
+        }
+    }
+    speeds.iter_mut().for_each(|s| *s /= (frames - 1) as f64 * frame_time);
+    speeds
 }
 
 /// Mean magnitude of the third finite difference (jerk) over all joints, units per second³.

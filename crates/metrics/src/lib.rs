@@ -155,6 +155,21 @@ pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
     }
 }
 
+/// Joints that move slower than this share of the original's mean joint speed are left out of
+/// [`fastest_joint`]: a ratio over a joint that hardly moves says nothing.
+const PACE_MIN_SHARE: f64 = 0.1;
+
+/// The joint of `result` (same skeleton as `original`) that moves fastest against the same joint
+/// of the original, and that ratio of mean world speeds. A model can keep the mean pace while its
+/// legs run several times as fast as the clip's; this catches it.
+pub fn fastest_joint(original: &Motion, result: &Motion) -> Option<(usize, f64)> {
+    let joints = original.skeleton.len();
+    let clip = kinematic::joint_speeds(&original.world_positions(), joints, original.frame_time);
+    let sample = kinematic::joint_speeds(&result.world_positions(), joints, result.frame_time);
+    let floor = PACE_MIN_SHARE * clip.iter().sum::<f64>() / joints.max(1) as f64;
+    (0..joints).filter(|&j| clip[j] > floor && floor > 0.0).map(|j| (j, sample[j] / clip[j])).max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
 /// Foot skating of `result` (same skeleton as `original`) on each leg of `original`: its
 /// contacts grouped by leg ([`legs_of`]), and their skating in skeleton heights per second.
 pub fn foot_skating_per_leg(original: &Motion, result: &Motion) -> Vec<(Vec<usize>, f64)> {

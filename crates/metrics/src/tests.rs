@@ -130,3 +130,24 @@ fn samples_that_copy_each_other_have_no_inter_sample_diversity() {
     assert!(inter_sample_diversity(&shuffles).unwrap() > 0.1);
     assert_eq!(inter_sample_diversity(&copies[..1]), None);
 }
+
+#[test]
+fn a_limb_at_three_times_the_pace_is_the_fastest_joint() {
+    let motion = clip();
+    assert_eq!(fastest_joint(&motion, &motion).map(|(_, r)| r), Some(1.0));
+    // The joint with children that turns most: turning it 3× as fast moves every joint below it.
+    let (n, children) = (motion.skeleton.len(), motion.skeleton.children());
+    let turn = |j: usize| -> f32 {
+        (1..motion.frames()).map(|f| motion.rotations[f * n + j].angle_between(motion.rotations[(f - 1) * n + j])).sum()
+    };
+    let limb = (1..n).filter(|&j| !children[j].is_empty()).max_by(|&a, &b| turn(a).total_cmp(&turn(b))).unwrap();
+    let times: Vec<f64> = (0..motion.frames()).map(|f| ((3 * f) % motion.frames()) as f64).collect();
+    let fast = motion.sample(&times, motion.frame_time);
+    let mut result = motion.clone();
+    for f in 0..motion.frames() {
+        result.rotations[f * n + limb] = fast.rotations[f * n + limb];
+    }
+    let (joint, ratio) = fastest_joint(&motion, &result).unwrap();
+    assert!(motion.skeleton.chain(joint).contains(&limb) && joint != limb, "joint {joint} below {limb}");
+    assert!(ratio > 2.0 && ratio > 1.5 * evaluate(&motion, &result).speed_ratio, "{ratio}");
+}

@@ -21,7 +21,7 @@ use std::fmt::Display;
 /// 3: `Variations`, and Compare's GAN row generated in the engine from the model; 4: `Crash`;
 /// 5: the locks and loop in `Generate`; 6: `Pyramid`; 7: a lock's place in the result and the
 /// in-place loop in `Generate`).
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
 
 /// A request's number: the page counts up from 1, across engine restarts.
 pub type Id = u32;
@@ -135,7 +135,8 @@ pub enum Reply {
     Moved {
         label: String,
     },
-    Progress(Status),
+    /// Boxed: the most frequent message stays small.
+    Progress(Box<Status>),
     /// A training ended, finished or cancelled; the page keeps the model file (to save it, and to
     /// give it back to a restarted worker).
     Trained {
@@ -192,6 +193,8 @@ pub struct Status {
     pub eta_s: Option<f64>,
     /// A new loss reading, when this chunk produced one.
     pub loss: Option<Point>,
+    /// Why training started over, when the last finished model failed the pace check.
+    pub retraining: Option<String>,
     pub done: bool,
 }
 
@@ -365,7 +368,7 @@ mod tests {
 
     /// A progress report halfway through a level, with a loss reading.
     pub(super) fn progress() -> Reply {
-        Reply::Progress(Status {
+        Reply::Progress(Box::new(Status {
             level: 1,
             levels: 4,
             iteration: 30,
@@ -373,8 +376,9 @@ mod tests {
             fraction: 0.3,
             eta_s: None,
             loss: Some(Point { level: 1, reconstruction: 0.25, critic: -1.5 }),
+            retraining: None,
             done: false,
-        })
+        }))
     }
 
     #[test]

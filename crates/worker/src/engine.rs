@@ -2,7 +2,7 @@
 //! behind it is the `gan` crate's public API; the page sees plain numbers and motions.
 
 use crate::compute::Compute;
-use motif_gan::{self as gan, Config, Preset, Trainer};
+use motif_gan::{self as gan, Config, Preset, Training};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
 use motif_motion::locks::Constraints;
@@ -13,9 +13,8 @@ fn config(preset: &str) -> Result<Config, String> {
 }
 
 pub struct TrainingRun {
-    trainer: Trainer,
+    training: Training,
     config: Config,
-    prepared: gan::Prepared,
     /// The clip at its own rate: locked ranges are copied from it.
     clip: Motion,
     last_losses: gan::Losses,
@@ -31,13 +30,13 @@ impl TrainingRun {
         }
         let prepared = gan::Prepared::new(motion, FeatureOptions { feet, ..FeatureOptions::default() })?;
         prepared.check_training(&config, compute.limit)?;
-        let trainer = Trainer::new(prepared.train_data(), config.clone(), &compute.device).map_err(|e| e.to_string())?;
-        Ok(TrainingRun { trainer, config, prepared, clip: motion.clone(), last_losses: gan::Losses::default() })
+        let training = Training::new(prepared, config.clone(), &compute.device).map_err(|e| e.to_string())?;
+        Ok(TrainingRun { training, config, clip: motion.clone(), last_losses: gan::Losses::default() })
     }
 
     /// One iteration: the smallest unit of work the trainer has.
     pub async fn step(&mut self) -> Result<Status, gan::TrainError> {
-        let p = self.trainer.step(1).await?;
+        let p = self.training.step(1).await?;
         let loss = (p.losses != self.last_losses).then(|| Point {
             level: p.level.min(p.levels.saturating_sub(1)),
             reconstruction: p.losses.reconstruction,
@@ -52,26 +51,32 @@ impl TrainingRun {
             fraction: p.fraction,
             eta_s: p.eta_s,
             loss,
+            retraining: self.training.notes().pop(),
             done: p.done,
         })
     }
 
     /// The level being trained (0 = coarsest).
     pub fn level(&self) -> usize {
-        self.trainer.progress().level
+        self.training.trainer().progress().level
     }
 
     /// The same training on another device: trained levels carry over, the current one restarts.
     /// Refused with a sentence where the clip cannot fit that device.
     pub fn continue_on(self, compute: &Compute) -> Result<TrainingRun, String> {
-        self.prepared.check_training(&self.config, compute.limit)?;
-        Ok(TrainingRun { trainer: self.trainer.continue_on(&compute.device), ..self })
+        self.training.prepared().check_training(&self.config, compute.limit)?;
+        Ok(TrainingRun { training: self.training.continue_on(&compute.device), ..self })
     }
 
     /// The model from the levels trained so far (all of them when training ran to the end).
     pub fn finish(self) -> Result<TrainedModel, String> {
-        let gan = self.trainer.finish().map_err(|e| e.to_string())?;
-        Ok(TrainedModel { model: self.prepared.into_model(gan), clip: self.clip })
+        let model = self.training.finish().map_err(|e| e.to_string())?;
+        Ok(TrainedModel { model, clip: self.clip })
+    }
+
+    /// What the pace check did (a retrain with the next seed), as sentences for the page.
+    pub fn notes(&self) -> Vec<String> {
+        self.training.notes()
     }
 }
 

@@ -145,7 +145,7 @@ fn handle(state: &Shared, id: Id, request: Request) {
             let state = state.clone();
             spawn_local(async move {
                 let report = |event| match event {
-                    train::Event::Progress(status) => answer(id, Reply::Progress(status)),
+                    train::Event::Progress(status) => answer(id, Reply::Progress(Box::new(status))),
                     train::Event::Moved(cpu) => {
                         answer(id, Reply::Moved { label: cpu.label.clone() });
                         state.borrow_mut().device = Device::Found(cpu);

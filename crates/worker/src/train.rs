@@ -78,7 +78,8 @@ pub async fn run(
         }
     }
     let cancelled = cancel.get().then(|| "cancelled: the levels trained so far are used".to_string());
-    let note = [moved, cancelled].into_iter().flatten().collect::<Vec<_>>().join("; ");
+    let notes = moved.into_iter().chain(training.notes()).chain(cancelled);
+    let note = notes.collect::<Vec<_>>().join("; ");
     let note = if note.is_empty() { "trained".into() } else { note };
     training.finish().map(|model| Finished { model, note })
 }

@@ -1,0 +1,177 @@
+//! Training a prepared clip into a [`Model`], with a pace check at the end: a pyramid can come out
+//! with its legs running several times the clip's pace while the mean speed over all joints looks
+//! normal (a jump whose coarse levels diverged). The check samples the finished model and, where
+//! one joint runs too fast, trains again with the next seed.
+
+use super::config::Config;
+use super::motion_model::{GenerateOptions, Model, Prepared};
+use super::train::{Progress, TrainError, Trainer};
+use burn::prelude::*;
+
+/// Trainings after the first, when the pace check fails.
+const MAX_RETRAINS: usize = 2;
+/// Samples the check draws, each twice the clip's length, straight from the network.
+const CHECK_SAMPLES: u64 = 2;
+
+/// How fast a model's samples move their fastest joint, against the clip.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pace {
+    /// The training seed of the model checked.
+    pub seed: u64,
+    pub joint: String,
+    /// That joint's mean world speed over the clip's, the highest over the check's samples.
+    pub ratio: f64,
+}
+
+/// One clip's training, advanced in chunks like [`Trainer`], that ends in a checked [`Model`].
+pub struct Training {
+    prepared: Prepared,
+    config: Config,
+    device: Device,
+    trainer: Trainer,
+    /// Finished trainings and their pace, in the order trained.
+    checked: Vec<(Model, Pace)>,
+    /// The model kept, once the check passed or the retrains ran out.
+    kept: Option<usize>,
+}
+
+impl Training {
+    pub fn new(prepared: Prepared, config: Config, device: &Device) -> Result<Training, TrainError> {
+        let trainer = Trainer::new(prepared.train_data(), config.clone(), device)?;
+        Ok(Training { prepared, config, device: device.clone(), trainer, checked: vec![], kept: None })
+    }
+
+    pub fn prepared(&self) -> &Prepared {
+        &self.prepared
+    }
+
+    /// The trainer of the training under way (level lengths, amplitudes, progress).
+    pub fn trainer(&self) -> &Trainer {
+        &self.trainer
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.kept.is_some()
+    }
+
+    /// Runs up to `iterations` iterations; when the last level ends, runs the pace check, and
+    /// where it fails starts again from the next seed (the progress then starts from 0).
+    pub async fn step(&mut self, iterations: usize) -> Result<Progress, TrainError> {
+        let progress = self.trainer.step(iterations).await?;
+        if !progress.done || self.kept.is_some() {
+            return Ok(progress);
+        }
+        let model = self.prepared.clone().into_model(self.trainer.trained_so_far()?);
+        let pace = pace(&model, self.config.seed, &self.device).await.map_err(TrainError::Device)?;
+        let passed = self.config.pace_limit <= 0.0 || pace.ratio <= self.config.pace_limit;
+        self.checked.push((model, pace));
+        if passed || self.checked.len() > MAX_RETRAINS {
+            let calmest = (0..self.checked.len()).min_by(|&a, &b| self.checked[a].1.ratio.total_cmp(&self.checked[b].1.ratio));
+            self.kept = Some(if passed { self.checked.len() - 1 } else { calmest.unwrap() });
+            return Ok(progress);
+        }
+        self.config.seed += 1;
+        self.trainer = Trainer::new(self.prepared.train_data(), self.config.clone(), &self.device)?;
+        Ok(self.trainer.progress())
+    }
+
+    /// The same training on another device: trained levels carry over, the current one restarts.
+    pub fn continue_on(self, device: &Device) -> Training {
+        Training { trainer: self.trainer.continue_on(device), device: device.clone(), ..self }
+    }
+
+    /// What the pace check found on each training that failed it, and what was done, as sentences.
+    pub fn notes(&self) -> Vec<String> {
+        let limit = self.config.pace_limit;
+        let last = self.checked.len().saturating_sub(1);
+        let failed = self.checked.iter().enumerate().filter(|(_, (_, pace))| limit > 0.0 && pace.ratio > limit);
+        failed
+            .map(|(k, (_, pace))| {
+                let then = match (k < last, self.kept) {
+                    (true, _) => format!("trained again with seed {}", pace.seed + 1),
+                    (false, Some(kept)) => {
+                        format!("kept seed {}, the calmest of {} trainings", self.checked[kept].1.seed, self.checked.len())
+                    }
+                    (false, None) => "training again".into(),
+                };
+                format!(
+                    "seed {}'s samples moved {} {:.1}× as fast as the clip (limit {limit}×): {then}",
+                    pace.seed, pace.joint, pace.ratio
+                )
+            })
+            .collect()
+    }
+
+    /// The kept model; before the end, the levels trained so far of the training under way.
+    pub fn finish(mut self) -> Result<Model, TrainError> {
+        match self.kept {
+            Some(k) => Ok(self.checked.swap_remove(k).0),
+            None => Ok(self.prepared.into_model(self.trainer.finish()?)),
+        }
+    }
+}
+
+/// The fastest joint over [`CHECK_SAMPLES`] samples of `model` at twice the clip's length, against
+/// the clip as trained on (at the working rate).
+async fn pace(model: &Model, seed: u64, device: &Device) -> Result<Pace, String> {
+    let features = &model.features;
+    let clip = features.decode(&features.data, features.frames);
+    let frames = 2 * model.input_frames();
+    let mut fastest = (0, 0.0f64);
+    for sample in 0..CHECK_SAMPLES {
+        let options = GenerateOptions { seed: sample, drift_control: false, foot_fix: false, ..Default::default() };
+        let motion = model.generate_async(device, frames, &options).await?;
+        if let Some((joint, ratio)) = motif_metrics::fastest_joint(&clip, &motion).filter(|f| f.1 > fastest.1) {
+            fastest = (joint, ratio);
+        }
+    }
+    let joint = clip.skeleton.joints[fastest.0].name.clone();
+    Ok(Pace { seed, joint, ratio: fastest.1 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Preset;
+    use motif_demo::fixtures::walk;
+    use motif_motion::features::FeatureOptions;
+
+    /// Trains the test walk from seed 7 with the pace check at `limit`: what the check saw of each
+    /// training, its notes and the model kept.
+    fn trained(limit: f64) -> (Vec<Pace>, Vec<String>, Model) {
+        let prepared = Prepared::new(&walk(90), FeatureOptions::default()).unwrap();
+        let config = Config { pace_limit: limit, seed: 7, ..Config::preset(Preset::Tiny) };
+        let mut training = Training::new(prepared, config, &Device::flex()).unwrap();
+        while !training.is_done() {
+            pollster::block_on(training.step(50)).unwrap();
+        }
+        let paces = training.checked.iter().map(|(_, pace)| pace.clone()).collect();
+        (paces, training.notes(), training.finish().unwrap())
+    }
+
+    #[test]
+    fn a_model_within_the_limit_is_kept_as_trained() {
+        let (paces, notes, model) = trained(1e9);
+        assert_eq!(paces.iter().map(|p| p.seed).collect::<Vec<_>>(), [7]);
+        assert!(paces[0].ratio > 0.0 && !paces[0].joint.is_empty(), "{paces:?}");
+        assert!(notes.is_empty(), "{notes:?}");
+        let data = Prepared::new(&walk(90), FeatureOptions::default()).unwrap().train_data();
+        let mut again = Trainer::new(data, Config { seed: 7, ..Config::preset(Preset::Tiny) }, &Device::flex()).unwrap();
+        while !again.is_done() {
+            pollster::block_on(again.step(50)).unwrap();
+        }
+        assert_eq!(model.gan, again.finish().unwrap(), "no check, no retrain: the plain trainer's model");
+    }
+
+    #[test]
+    fn a_model_over_the_limit_is_trained_again_and_the_calmest_is_kept() {
+        let (paces, notes, model) = trained(1e-9);
+        assert_eq!(paces.iter().map(|p| p.seed).collect::<Vec<_>>(), [7, 8, 9], "two retrains, each with the next seed");
+        assert_eq!(notes.len(), 3, "{notes:?}");
+        assert!(notes[0].starts_with("seed 7's samples moved ") && notes[1].ends_with("trained again with seed 9"), "{notes:?}");
+        let calmest = paces.iter().min_by(|a, b| a.ratio.total_cmp(&b.ratio)).unwrap();
+        assert!(notes[2].ends_with(&format!("kept seed {}, the calmest of 3 trainings", calmest.seed)), "{notes:?}");
+        let (_, _, plain) = trained(0.0);
+        assert_eq!(calmest.seed == 7, model.gan == plain.gan, "the kept model is the calmest seed's");
+    }
+}
