@@ -13,7 +13,9 @@
 //! and hexapod under `www/`.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan|match] [preset=balanced] [save=DIR] [key=value ...]`, `save` keeps each trained model; keys as in `Config` (critic, fresh, replay, pool, znoise=
+//! [engine=gan|match] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
+//! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
+//! post-processing of the shipped samples (drift control, foot fix); keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128, pace: the pace
 //! check's limit, 0 = off).
 
@@ -24,6 +26,7 @@ use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Reconstruction
 use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
+use std::path::PathBuf;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -130,7 +133,25 @@ fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
     }
 }
 
-fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::PathBuf>) -> Run {
+/// How models are made and sampled, besides the training config.
+#[derive(Clone, Default)]
+struct Setup {
+    samples: u64,
+    /// Where trained models are written (`save=DIR`), or read instead of training (`load=DIR`).
+    save: Option<PathBuf>,
+    load: Option<PathBuf>,
+    /// Post-processing of the shipped samples (`post=both|drift|fix|none`): drift control, foot fix.
+    post: (bool, bool),
+}
+
+/// The model for `name` and `config.seed`: trained (CPU seconds, the pace check's notes) or loaded.
+fn model(original: &Motion, name: &str, config: Config, setup: &Setup) -> (Model, f64, Vec<String>) {
+    let seed = config.seed;
+    let file = |dir: &PathBuf| dir.join(format!("{name}-{seed}.model"));
+    if let Some(path) = setup.load.as_ref().map(file) {
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        return (Model::from_bytes(&bytes).unwrap(), f64::NAN, vec![]);
+    }
     let device = Device::flex();
     let prepared = Prepared::new(original, FeatureOptions::default()).unwrap();
     let cpu = common::cpu_seconds("/proc/thread-self/stat");
@@ -140,15 +161,22 @@ fn run(original: &Motion, config: Config, samples: u64, save: Option<std::path::
     }
     let notes = training.notes();
     let model: Model = training.finish().unwrap();
-    if let Some(path) = save {
+    let train_cpu_s = common::cpu_seconds("/proc/thread-self/stat") - cpu;
+    if let Some(path) = setup.save.as_ref().map(file) {
         std::fs::write(&path, model.to_bytes()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
-    let train_cpu_s = common::cpu_seconds("/proc/thread-self/stat") - cpu;
+    (model, train_cpu_s, notes)
+}
+
+fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
+    let device = Device::flex();
+    let (model, train_cpu_s, notes) = model(original, name, config, setup);
     let rec = pollster::block_on(model.reconstruct_async(&device)).unwrap();
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
     let draw = |frames: usize, shipped: bool| -> Vec<Motion> {
-        let options = |seed| GenerateOptions { seed, drift_control: shipped, foot_fix: shipped, ..Default::default() };
-        (0..samples).map(|seed| model.generate(&device, frames, &options(seed)).unwrap()).collect()
+        let (drift_control, foot_fix) = if shipped { setup.post } else { (false, false) };
+        let options = |seed| GenerateOptions { seed, drift_control, foot_fix, ..Default::default() };
+        (0..setup.samples).map(|seed| model.generate(&device, frames, &options(seed)).unwrap()).collect()
     };
     let long = draw(frames(2.0), true);
     Run {
@@ -206,17 +234,28 @@ fn mean_sd(values: impl Iterator<Item = f64>) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
-    let (mut clips, mut seeds, mut samples, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 4u64, 2usize);
-    let (mut save, mut engine) = (None, Engine::Gan);
+    let (mut clips, mut seeds, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 2usize);
+    let mut setup = Setup { samples: 4, post: (true, true), ..Setup::default() };
+    let mut engine = Engine::Gan;
     let mut config = Config::preset(Preset::Balanced);
     for arg in &args {
         let (key, value) = arg.split_once('=').unwrap_or_else(|| panic!("{arg}: expected key=value"));
         match key {
             "clips" => clips = value.split(',').collect(),
             "seeds" => seeds = value.parse().unwrap(),
-            "samples" => samples = value.parse().unwrap(),
+            "samples" => setup.samples = value.parse().unwrap(),
             "jobs" => jobs = value.parse().unwrap(),
-            "save" => save = Some(std::path::PathBuf::from(value)),
+            "save" => setup.save = Some(PathBuf::from(value)),
+            "load" => setup.load = Some(PathBuf::from(value)),
+            "post" => {
+                setup.post = match value {
+                    "both" => (true, true),
+                    "drift" => (true, false),
+                    "fix" => (false, true),
+                    "none" => (false, false),
+                    _ => panic!("post=both|drift|fix|none"),
+                }
+            }
             "engine" => {
                 engine = match value {
                     "gan" => Engine::Gan,
@@ -271,10 +310,9 @@ fn main() {
             scope.spawn(|| {
                 while let Some(&(clip, seed)) = work.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let (name, motion) = &loaded[clip];
-                    let path = save.as_ref().map(|dir| dir.join(format!("{name}-{seed}.model")));
                     let r = match engine {
-                        Engine::Gan => run(motion, Config { seed, ..config.clone() }, samples, path),
-                        Engine::Matching => run_matching(motion, seed, samples),
+                        Engine::Gan => run(motion, name, Config { seed, ..config.clone() }, &setup),
+                        Engine::Matching => run_matching(motion, seed, setup.samples),
                     };
                     let cells: Vec<String> = columns.iter().map(|(label, f)| format!("{label} {:.2}", f(&r))).collect();
                     println!("{name} seed {seed}: {}", cells.join(", "));

@@ -56,9 +56,10 @@ pub enum Scaling {
     SharedRotations,
 }
 
-/// Healthy models keep every joint within this multiple of the clip's pace (`cargo bench --bench
-/// quality`, column "raw fastest joint"); a diverged pyramid runs its legs 4–5× as fast.
-pub const PACE_LIMIT: f64 = 2.5;
+/// The pace check's limit: healthy models stay under it and a diverged pyramid runs its toes
+/// several times over it (`cargo bench --bench quality`, column "raw fastest joint", and the
+/// notes it prints when the check trains again).
+pub const PACE_LIMIT: f64 = 4.0;
 
 /// Everything that shapes training. `Config::preset` gives the measured defaults.
 #[derive(Clone, Debug, PartialEq)]

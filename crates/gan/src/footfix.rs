@@ -1,7 +1,9 @@
 //! Foot-skate cleanup: while a foot's contact label is on, hold it at the contact run's mean
 //! position with leg IK ([`motif_motion::ik`]: two-bone for hip, knee and ankle, FABRIK for longer
-//! legs), blending in and out with a smoothstep over a few frames; a toe held below a moving ankle
-//! turns the ankle to stay put. Between two plants, a foot that skims the floor is lifted as high
+//! legs), blending in and out with a smoothstep over a sixth of a second; a toe held below a
+//! moving ankle turns the ankle to stay put. Nothing in it may change in one frame: a knee bends
+//! about the leg's mean axis, its last reach is eased, plants sit no lower than their floor, and
+//! overlapping blends glide from one plant to the next (a 120 fps clip shows any step as jerk). Between two plants, a foot that skims the floor is lifted as high
 //! as it swings in the clip, along a sine arch, the lift smoothed over a few frames. Runs on the
 //! host in milliseconds.
 
@@ -11,8 +13,18 @@ use motif_motion::contacts::{PLANT_TOLERANCE, floor_heights, legs_of, standing};
 use motif_motion::locks::smoothstep;
 use motif_motion::{Motion, ik};
 
-/// Frames over which a plant blends in before and out after a contact run.
-pub const BLEND_FRAMES: usize = 5;
+/// Share of a leg's reach that [`within_soft_reach`] eases.
+const SOFT_REACH: f32 = 0.02;
+
+/// Seconds over which a plant blends in before and out after a contact run (5 frames at the
+/// working rate). A count of frames made the blend 4× as fast on a 120 fps clip, and its jerk
+/// 64×: the foot fix then tripled a jump's jitter (issue 9's notes).
+const BLEND_SECONDS: f64 = 5.0 / 30.0;
+
+/// [`BLEND_SECONDS`] in frames of `motion`.
+fn blend_frames(motion: &Motion) -> usize {
+    (BLEND_SECONDS / motion.frame_time).round().max(1.0) as usize
+}
 
 /// FABRIK's passes per frame, and how near (in leg lengths) its end must come.
 const FABRIK_ITERATIONS: usize = 32;
@@ -118,20 +130,29 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
         return;
     }
     let (world_rot, world_pos) = motion.world_transforms();
+    let blend = blend_frames(motion);
     let column = |j: usize| feet.iter().position(|&f| f == j).expect("a leg is made of feet");
+    // A plant is held no lower than its foot's floor, where the swing's arch starts and ends: a
+    // plant sunk into the floor dropped the foot through it in one frame as the swing ended.
+    let on_floor = |t: usize, j: usize| {
+        let mut p = world_pos[t * n + j];
+        p[ground.up] = p[ground.up].max(ground.floors[column(j)]);
+        p
+    };
     for leg in legs_of(&motion.skeleton, feet) {
         // The leg's top foot is the one the IK moves; the ones below it ride on it.
         let ankle = leg[0];
         let Some(chain) = leg_chain(motion, ankle) else { continue };
+        let knee = knee_axis(&chain, &world_rot, &world_pos, n);
         let on: Vec<Vec<bool>> =
             leg.iter().map(|&j| (0..frames).map(|t| contacts[t * feet.len() + column(j)]).collect()).collect();
         let plants: Vec<Vec<Option<Plant>>> =
-            leg.iter().zip(&on).map(|(&j, on)| plant_targets(on, |t| world_pos[t * n + j])).collect();
+            leg.iter().zip(&on).map(|(&j, on)| plant_targets(on, blend, |t| on_floor(t, j))).collect();
         let least = swing_floors(motion, &leg, &plants, ground, column);
         // Where each toe below the ankle was, on average, while the ankle stood: a planted foot
         // is held whole, not only at the ankle.
         let toes: Vec<Vec<Option<Plant>>> =
-            leg[1..].iter().map(|&toe| plant_targets(&on[0], |t| world_pos[t * n + toe])).collect();
+            leg[1..].iter().map(|&toe| plant_targets(&on[0], blend, |t| on_floor(t, toe))).collect();
         let mut targets: Vec<Option<(Vec3, Quat)>> = vec![None; frames];
         let mut lifts = vec![0.0f32; frames];
         for t in 0..frames {
@@ -168,7 +189,7 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
             let pose = Pose { rotations: &world_rot[at(0)..at(n)], positions: &world_pos[at(0)..at(n)] };
             let local = match chain.len() > 3 {
                 true => longer_leg_ik(motion, &chain, pose, desired, ankle_world),
-                false => two_bone_leg_ik(motion, &chain, pose, desired, ankle_world),
+                false => two_bone_leg_ik(motion, &chain, pose, (desired, ankle_world), knee),
             };
             for (&j, q) in chain.iter().zip(local) {
                 motion.rotations[at(j)] = q;
@@ -199,7 +220,7 @@ fn swing_floors(
     let mut least = vec![vec![f32::NEG_INFINITY; frames]; leg.len()];
     let planted = |t: usize| plants.iter().any(|p| p[t].is_some_and(|p| p.weight >= 1.0));
     // Frames from one plant to the next in the clip's longest step, blends included.
-    let step = (ground.longest_swing / motion.frame_time).round() as usize + 2 * BLEND_FRAMES;
+    let step = (ground.longest_swing / motion.frame_time).round() as usize + 2 * blend_frames(motion);
     let mut t = 0;
     while t < frames {
         if planted(t) {
@@ -297,10 +318,14 @@ struct Plant {
     weight: f32,
 }
 
-/// Per frame: the plant, or `None` where the foot is free.
-fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<Plant>> {
+/// Per frame: the plant, or `None` where the foot is free. Where two runs' blends overlap, the
+/// target moves from one run's mean to the other's as their weights cross, favouring the
+/// stronger ever more as it nears 1 ([`dominance`]): a switch at the crossing would jump the
+/// foot, and at 120 fps a jump of a millimetre is a jerk spike.
+fn plant_targets(on: &[bool], blend: usize, position: impl Fn(usize) -> Vec3) -> Vec<Option<Plant>> {
     let frames = on.len();
-    let mut out: Vec<Option<Plant>> = vec![None; frames];
+    // Per frame: Σ dominance · mean, Σ dominance, the strongest weight.
+    let mut sums = vec![(Vec3::ZERO, 0.0f32, 0.0f32); frames];
     let mut t = 0;
     while t < frames {
         if !on[t] {
@@ -312,28 +337,58 @@ fn plant_targets(on: &[bool], position: impl Fn(usize) -> Vec3) -> Vec<Option<Pl
             t += 1;
         }
         let mean = (start..t).map(&position).sum::<Vec3>() / (t - start) as f32;
-        for (i, slot) in out.iter_mut().enumerate().take((t + BLEND_FRAMES).min(frames)).skip(start.saturating_sub(BLEND_FRAMES))
-        {
+        for (i, sum) in sums.iter_mut().enumerate().take((t + blend).min(frames)).skip(start.saturating_sub(blend)) {
             let distance = if i < start { start - i } else { (i + 1).saturating_sub(t) };
-            let weight = smoothstep(1.0 - distance as f32 / (BLEND_FRAMES + 1) as f32);
-            // Where two runs' blends overlap, the stronger plant wins.
-            if slot.is_none_or(|old| old.weight < weight) {
-                *slot = Some(Plant { position: mean, weight });
-            }
+            let weight = smoothstep(1.0 - distance as f32 / (blend + 1) as f32);
+            let d = dominance(weight);
+            *sum = (sum.0 + mean * d, sum.1 + d, sum.2.max(weight));
         }
     }
-    out
+    sums.into_iter().map(|(at, total, weight)| (weight > 0.0).then(|| Plant { position: at / total, weight })).collect()
 }
 
-/// [`two_bone_ik`] on a chain of hip, knee and ankle: their new local rotations, the ankle
-/// turned to `ankle_world`.
-fn two_bone_leg_ik(motion: &Motion, chain: &[usize], pose: Pose, target: Vec3, ankle_world: Quat) -> Vec<Quat> {
+/// How much a plant of `weight` counts against an overlapping one: without bound as the weight
+/// nears 1, so inside a run its own mean holds (to 1e-3 of the other's distance).
+fn dominance(weight: f32) -> f32 {
+    weight / (1.0 + 1e-3 - weight)
+}
+
+/// Where a leg of `reach` from `hip` eases the ankle towards `target` once it nears full stretch:
+/// the last [`SOFT_REACH`] of the reach is approached exponentially, never arrived at. A hard
+/// limit snapped the knee from 20° to straight in one frame wherever a plant went out of reach
+/// (a jump's take-off), a jerk spike 2 000× the clip's.
+fn within_soft_reach(hip: Vec3, target: Vec3, reach: f32) -> Vec3 {
+    let (to, soft) = (target - hip, SOFT_REACH * reach);
+    let (distance, start) = (to.length(), reach - soft);
+    if distance <= start {
+        return target;
+    }
+    hip + to * ((start + soft * (1.0 - (-(distance - start) / soft).exp())) / distance)
+}
+
+/// The axis the knee of a leg's first three joints bends about, in the frame of the top joint:
+/// the mean over all frames of the bend axis, weighted by how far the leg bends. Taken frame by
+/// frame, the axis flips where a nearly straight leg crosses over (a jump's landings), and the
+/// IK swung the knee to the other side within one frame: a jerk spike 2 000× the clip's.
+fn knee_axis(chain: &[usize], world_rot: &[Quat], world_pos: &[Vec3], n: usize) -> Vec3 {
     let [hip, knee, ankle] = [chain[0], chain[1], chain[2]];
+    let bends = world_pos.chunks_exact(n).zip(world_rot.chunks_exact(n)).map(|(p, r)| {
+        let (thigh, shin) = ((p[knee] - p[hip]).normalize_or_zero(), (p[ankle] - p[knee]).normalize_or_zero());
+        r[hip].inverse() * shin.cross(thigh)
+    });
+    bends.sum::<Vec3>().try_normalize().unwrap_or(Vec3::X)
+}
+
+/// [`two_bone_ik`] on a chain of hip, knee and ankle: their new local rotations, the ankle at
+/// `target.0` turned to `target.1`, the knee bending about `knee` ([`knee_axis`]).
+fn two_bone_leg_ik(motion: &Motion, chain: &[usize], pose: Pose, target: (Vec3, Quat), knee: Vec3) -> Vec<Quat> {
+    let (target, ankle_world) = target;
+    let [hip, knee_joint, ankle] = [chain[0], chain[1], chain[2]];
     let hip_parent = motion.skeleton.parent(hip).map(|p| pose.rotations[p]).unwrap_or(Quat::IDENTITY);
     let (hip_local, knee_local) = two_bone_ik(
-        [pose.positions[hip], pose.positions[knee], pose.positions[ankle]],
-        [pose.rotations[hip], pose.rotations[knee]],
-        hip_parent,
+        [pose.positions[hip], pose.positions[knee_joint], pose.positions[ankle]],
+        [pose.rotations[hip], pose.rotations[knee_joint]],
+        (hip_parent, knee),
         target,
     );
     let knee_world = hip_parent * hip_local * knee_local;
@@ -341,18 +396,18 @@ fn two_bone_leg_ik(motion: &Motion, chain: &[usize], pose: Pose, target: Vec3, a
 }
 
 /// New local rotations of hip and knee that put the ankle at `target` (as near as the leg's
-/// length allows), keeping the knee's hinge as near its current axis as the new leg allows.
-fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], hip_parent: Quat, target: Vec3) -> (Quat, Quat) {
+/// length allows), the knee bending about `frame.1` in the hip's frame; `frame.0` is the hip's
+/// parent's world rotation.
+fn two_bone_ik(pos: [Vec3; 3], world: [Quat; 2], frame: (Quat, Vec3), target: Vec3) -> (Quat, Quat) {
+    let (hip_parent, knee_axis) = frame;
     let [h, k, a] = pos;
     let (l1, l2) = ((k - h).length(), (a - k).length());
     if l1 < 1e-6 || l2 < 1e-6 {
         return ((hip_parent.inverse() * world[0]).normalize(), (world[0].inverse() * world[1]).normalize());
     }
     let (thigh, shin) = ((k - h) / l1, (a - k) / l2);
-    // Oriented as `ik::two_bone` gives it. A leg too straight for the cross product to be
-    // precise bends about the knee's own x axis.
-    let bent = shin.cross(thigh);
-    let hinge = if bent.length() > 1e-3 { bent.normalize() } else { world[1] * Vec3::X };
+    let hinge = world[0] * knee_axis;
+    let target = within_soft_reach(h, target, l1 + l2);
     // Exactly across each bone, or `aim` would shear.
     let across = |bone: Vec3| hinge.reject_from_normalized(bone).try_normalize().unwrap_or_else(|| bone.any_orthonormal_vector());
     let leg = ik::two_bone(h, target, [l1, l2], hinge.cross(target - h));
@@ -431,6 +486,30 @@ mod tests {
         }
     }
 
+    #[test]
+    fn holding_a_jumps_feet_out_of_reach_keeps_the_legs_smooth() {
+        let Some(text) = motif_testdata::text("fair1_jumping.bvh") else { return };
+        let jump = Motion::from_bvh(&motif_bvh::read(&text).unwrap()).without_reference_pose();
+        let feet = find_feet_in(&jump);
+        let contacts = contact_labels(&jump, &feet, FeatureOptions::default().contact_speed);
+        // The body bobs 4 % of its height at 1.5 Hz: planted feet go in and out of the legs' reach,
+        // where a hard reach limit snapped the knees straight and a per-frame hinge flipped them.
+        let (n, up, height) = (jump.skeleton.len(), jump.up_axis(), jump.skeleton.height());
+        let mut bobbing = jump.clone();
+        for t in 0..jump.frames() {
+            let phase = std::f64::consts::TAU * 1.5 * t as f64 * jump.frame_time;
+            bobbing.translations[t * n][up] += 0.04 * height * phase.sin() as f32;
+        }
+        let mut fixed = bobbing.clone();
+        fix_foot_skate(&mut fixed, &feet, &contacts, &Ground::of(&jump, &feet));
+        let jitter = |m: &Motion| motif_metrics::evaluate(&jump, m).jitter;
+        let (before, after) = (jitter(&bobbing), jitter(&fixed));
+        eprintln!("jitter in heights/s³: bobbing {before:.0}, held {after:.0}");
+        // Holding feet while the body bobs bends the knees: some jerk is the fix's job. The hard
+        // reach limit and the per-frame hinge made it 4×.
+        assert!(after < 2.5 * before, "the fix jerks the legs: jitter {after:.0} against {before:.0}");
+    }
+
     /// Drags `motion`'s body forward half a percent of its height a frame, so every planted foot
     /// slides, fixes it with the contacts found on `motion`, and checks that every leg is held.
     fn assert_every_leg_held(what: &str, motion: &Motion) {
@@ -487,7 +566,13 @@ mod tests {
                 low[up] = ground.floors[k] + 0.5 * PLANT_TOLERANCE * height;
                 let local = match chain.len() > 3 {
                     true => longer_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
-                    false => two_bone_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
+                    false => two_bone_leg_ik(
+                        &clip,
+                        &chain,
+                        pose,
+                        (low, world_rot[t * n + ankle]),
+                        knee_axis(&chain, &world_rot, &world_pos, n),
+                    ),
                 };
                 for (&j, q) in chain.iter().zip(local) {
                     skimming.rotations[t * n + j] = q;

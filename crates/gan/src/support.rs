@@ -8,6 +8,7 @@
 //! leads and a swing foot passing low does not), and the root's horizontal step is corrected by the weighted mean slip while the lowest
 //! foot is on its floor. In flight no foot is near the floor and nothing changes.
 
+use crate::drift::box_blur;
 use glam::Vec3;
 use motif_motion::Motion;
 use motif_motion::contacts::{PLANT_TOLERANCE, legs_of};
@@ -18,6 +19,8 @@ const SOFTNESS: f32 = 0.005;
 /// How much faster than the slowest low foot, in skeleton heights per second, a foot's weight
 /// falls by e: of two feet on the floor, the one standing still bears the weight.
 const SLIP_SOFTNESS: f32 = 0.06;
+/// Seconds each side over which the root's correction is blurred (twice).
+const SMOOTHING: f64 = 1.0 / 30.0;
 
 /// Moves `motion`'s root so that feet near their `floors` (one per entry of `feet`, on the `up`
 /// axis) stop sliding. Rotations and the root's height are left as they are.
@@ -36,8 +39,8 @@ pub fn follow_supporting_feet(motion: &mut Motion, feet: &[usize], floors: &[f32
     let at = |t: usize, k: usize| positions[t * n + feet[k]];
     let above = |t: usize, k: usize| (at(t, k)[up] - floors[k]) / height;
     let flat = Vec3::from(std::array::from_fn(|a| if a == up { 0.0 } else { 1.0 }));
-    let mut shift = Vec3::ZERO;
-    for t in 1..frames {
+    // The correction of the frame step into each frame, smoothed below before it moves the root.
+    let correction = |t: usize| -> Vec3 {
         // Each leg's lowest joint over both ends of the step: the one that bears weight.
         let lift = |k: usize| above(t, k).max(above(t - 1, k));
         let lowest: Vec<(f32, usize)> =
@@ -45,18 +48,33 @@ pub fn follow_supporting_feet(motion: &mut Motion, feet: &[usize], floors: &[f32
         let floor = lowest.iter().map(|l| l.0).fold(f32::INFINITY, f32::min);
         // Full correction while the lowest foot is within the plant tolerance, none from twice it.
         let gate = smoothstep((2.0 * PLANT_TOLERANCE - floor) / PLANT_TOLERANCE);
-        if gate > 0.0 {
-            let steps: Vec<Vec3> = lowest.iter().map(|&(_, k)| (at(t, k) - at(t - 1, k)) * flat).collect();
-            let least = steps.iter().map(|s| s.length()).fold(f32::INFINITY, f32::min);
-            let (mut weight, mut slip) = (0.0f32, Vec3::ZERO);
-            for (&(lift, _), &step) in lowest.iter().zip(&steps) {
-                let w = (-(lift - floor) / SOFTNESS - (step.length() - least) / slip_softness).exp();
-                weight += w;
-                slip += w * step;
-            }
-            shift -= gate * slip / weight;
+        if gate <= 0.0 {
+            return Vec3::ZERO;
         }
-        motion.translations[t * n] += shift;
+        let steps: Vec<Vec3> = lowest.iter().map(|&(_, k)| (at(t, k) - at(t - 1, k)) * flat).collect();
+        let least = steps.iter().map(|s| s.length()).fold(f32::INFINITY, f32::min);
+        let (mut weight, mut slip) = (0.0f32, Vec3::ZERO);
+        for (&(lift, _), &step) in lowest.iter().zip(&steps) {
+            let w = (-(lift - floor) / SOFTNESS - (step.length() - least) / slip_softness).exp();
+            weight += w;
+            slip += w * step;
+        }
+        -gate * slip / weight
+    };
+    let corrections: Vec<Vec3> = (0..frames).map(|t| if t == 0 { Vec3::ZERO } else { correction(t) }).collect();
+    // Which foot bears the weight changes within a frame step, and so does the correction's
+    // speed: taken raw, that is a jerk in every joint. Blurred over SMOOTHING, the feet keep a
+    // little slip that the leg IK after this holds.
+    let radius = (SMOOTHING / motion.frame_time).round() as usize;
+    let blur = |axis: usize| {
+        let v: Vec<f32> = corrections.iter().map(|s| s[axis]).collect();
+        box_blur(&box_blur(&v, radius), radius)
+    };
+    let smooth: [Vec<f32>; 3] = std::array::from_fn(blur);
+    let mut shift = Vec3::ZERO;
+    for (t, root) in motion.translations.iter_mut().step_by(n).enumerate().skip(1) {
+        shift += Vec3::new(smooth[0][t], smooth[1][t], smooth[2][t]);
+        *root += shift;
     }
 }
 
