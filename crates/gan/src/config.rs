@@ -59,7 +59,7 @@ pub enum Scaling {
 /// The pace check's limit: healthy models stay under it and a diverged pyramid runs its toes
 /// several times over it (`cargo bench --bench quality`, column "raw fastest joint", and the
 /// notes it prints when the check trains again).
-pub const PACE_LIMIT: f64 = 4.0;
+pub const PACE_LIMIT: f64 = 2.5;
 
 /// Everything that shapes training. `Config::preset` gives the measured defaults.
 #[derive(Clone, Debug, PartialEq)]
