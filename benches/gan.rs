@@ -3,34 +3,207 @@
 //!
 //! `cargo bench --bench gan [-- quick]`: `quick` stops after the flex iteration rates. flex runs
 //! single-threaded; times are wall clock, trainings also report CPU seconds (fair under load).
+//!
+//! `-- wgpu [clip=FILE] [preset=balanced] [iterations=20]`: the headless runner: trains on wgpu
+//! (a real GPU where there is one) and prints per level iterations/s and what one iteration asks
+//! of the device. `-- counts [clip=FILE] [presets=fast,balanced,quality]` prints those counts for
+//! each preset, with cubecl's pool reservations too (its memory log is on, so no rates).
 
 mod common;
 
 use burn::prelude::Device;
+use cubecl_runtime::logging::{LaunchObservation, LaunchObserver};
 use motif_gan::footfix::{Ground, fix_foot_skate};
+use motif_gan::nets::Transfers;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Trainer};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
-use std::time::Instant;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
 fn load(name: &str) -> Option<Motion> {
     let text = motif_testdata::text(name)?;
     Some(Motion::from_bvh(&motif_bvh::read(&text).expect("test clip parses")))
 }
 
-/// Seconds per iteration at each level, from `n` iterations per level after one warm-up.
-fn per_level(prepared: &Prepared, preset: Preset, device: &Device, n: usize) -> Vec<(usize, f64)> {
-    let config = Config { iterations: n + 1, ..Config::preset(preset) };
+/// Compute dispatches: every kernel launch cubecl issues, told by its launch observer, and how
+/// many of each kernel.
+#[derive(Default)]
+struct Dispatches(AtomicUsize, std::sync::Mutex<std::collections::HashMap<&'static str, usize>>);
+
+impl LaunchObserver for Dispatches {
+    fn launched(&self, kernel: &'static str) {
+        self.0.fetch_add(1, Ordering::Relaxed);
+        *self.1.lock().unwrap().entry(kernel).or_default() += 1;
+    }
+}
+
+impl Dispatches {
+    /// The `n` most launched kernels so far, shortened names, most first.
+    fn most_launched(&self, n: usize) -> String {
+        let mut kernels: Vec<(&str, usize)> = self.1.lock().unwrap().iter().map(|(k, v)| (*k, *v)).collect();
+        kernels.sort_by_key(|&(_, count)| std::cmp::Reverse(count));
+        let short = |name: &str| name.split('<').next().unwrap_or(name).rsplit("::").next().unwrap_or(name).to_string();
+        kernels.iter().take(n).map(|(k, v)| format!("{} × {v}", short(k))).collect::<Vec<_>>().join(", ")
+    }
+}
+
+/// Buffers cubecl's memory pools hand out (a kernel's output, an upload): its memory log at
+/// `full` says "Reserved memory …" once per reservation; routed to the `log` crate, counted here.
+struct Reservations(AtomicUsize);
+
+static RESERVATIONS: Reservations = Reservations(AtomicUsize::new(0));
+
+impl log::Log for Reservations {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.target() == "cubecl::memory"
+    }
+
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) && record.args().to_string().contains("Reserved memory") {
+            self.0.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+/// Turns cubecl's memory log on into [`RESERVATIONS`]; before the first device opens, since
+/// cubecl reads its configuration once.
+fn count_reservations() {
+    use cubecl_runtime::config::{CubeClRuntimeConfig, RuntimeConfig, memory::MemoryLogLevel};
+    let mut config = CubeClRuntimeConfig::default();
+    config.memory.logger.level = MemoryLogLevel::Full;
+    config.memory.logger.log = Some(cubecl_environment::config::logger::LogCrateLevel::Info);
+    CubeClRuntimeConfig::set(config);
+    log::set_logger(&RESERVATIONS).expect("no other logger in this bench");
+    log::set_max_level(log::LevelFilter::Info);
+}
+
+/// The reservation count once cubecl's logger thread has caught up with the device (0 unless
+/// [`count_reservations`] turned the log on).
+fn reservations_settled() -> usize {
+    if log::max_level() == log::LevelFilter::Off {
+        return 0;
+    }
+    let mut last = RESERVATIONS.0.load(Ordering::Relaxed);
+    loop {
+        std::thread::sleep(Duration::from_millis(50));
+        let now = RESERVATIONS.0.load(Ordering::Relaxed);
+        if now == last {
+            return now;
+        }
+        last = now;
+    }
+}
+
+/// One level's length and what one of its iterations took, on average over the measured window.
+struct Level {
+    frames: usize,
+    seconds: f64,
+    dispatches: f64,
+    reservations: f64,
+    transfers: [f64; 2],
+}
+
+/// How a level is measured: `warm` iterations first (its kernels compile), then `n`, then one
+/// more that ends the level outside the window, so a level's start and end (weights read back,
+/// the next level's inputs) are not counted.
+struct Window {
+    warm: usize,
+    n: usize,
+}
+
+impl Window {
+    /// Warm-up to the first loss check, and whole checks after it: the window ends on a read
+    /// that waits for the device, so the GPU's work is inside it.
+    fn synced(preset: Preset, n: usize) -> Window {
+        let check = Config::preset(preset).check_every;
+        Window { warm: check, n: n.div_ceil(check) * check }
+    }
+}
+
+/// Every level's iteration figures over `window`.
+fn per_level(prepared: &Prepared, preset: Preset, device: &Device, window: Window, dispatches: &Dispatches) -> Vec<Level> {
+    let Window { warm, n } = window;
+    let config = Config { iterations: warm + n + 1, ..Config::preset(preset) };
     let mut trainer = Trainer::new(prepared.train_data(), config, device).unwrap();
     let lengths = trainer.lengths().to_vec();
     let mut out = vec![];
-    for &len in &lengths {
-        pollster::block_on(trainer.step(1)).unwrap();
+    for &frames in &lengths {
+        pollster::block_on(trainer.step(warm)).unwrap();
+        let (launched, reserved, moved) = (dispatches.0.load(Ordering::Relaxed), reservations_settled(), Transfers::so_far());
         let start = Instant::now();
         pollster::block_on(trainer.step(n)).unwrap();
-        out.push((len, start.elapsed().as_secs_f64() / n as f64));
+        let seconds = start.elapsed().as_secs_f64() / n as f64;
+        let moved = Transfers::so_far().since(moved);
+        let per = |count: usize| count as f64 / n as f64;
+        out.push(Level {
+            frames,
+            seconds,
+            dispatches: per(dispatches.0.load(Ordering::Relaxed) - launched),
+            reservations: per(reservations_settled() - reserved),
+            transfers: [per(moved.writes), per(moved.reads)],
+        });
+        pollster::block_on(trainer.step(1)).unwrap();
     }
     out
+}
+
+/// `wgpu` and `counts`: a markdown table per preset of each level's figures per iteration.
+fn on_wgpu(args: &[String], counts: bool) {
+    let mut clip = "cmu_12_01_walk_pybvh.bvh".to_string();
+    let mut presets = vec![if counts { Preset::Fast } else { Preset::Balanced }];
+    if counts {
+        presets.extend([Preset::Balanced, Preset::Quality]);
+    }
+    let mut iterations = 20;
+    for arg in args {
+        let (key, value) = arg.split_once('=').expect("key=value");
+        let preset = |name: &str| Preset::parse(name).expect("fast, balanced, quality or tiny");
+        match key {
+            "clip" => clip = value.to_string(),
+            "preset" | "presets" => presets = value.split(',').map(preset).collect(),
+            "iterations" => iterations = value.parse().expect("a count"),
+            _ => panic!("unknown setting {key}"),
+        }
+    }
+    if counts {
+        count_reservations();
+    }
+    let dispatches = Arc::new(Dispatches::default());
+    let _observing = LaunchObservation::new(dispatches.clone());
+    let Some(motion) = load(&clip) else { return };
+    let prepared = Prepared::new(&motion, FeatureOptions::default()).unwrap();
+    let gpu = motif_gan::device::wgpu().expect("a wgpu device");
+    println!(
+        "{clip}: {} frames × {} channels; wgpu adapter: {}; burn fusion {}",
+        prepared.features.frames,
+        prepared.features.layout.channels,
+        gpu.adapter,
+        if cfg!(feature = "fusion") { "on" } else { "off" }
+    );
+    for preset in presets {
+        let levels = per_level(&prepared, preset, &gpu.device, Window::synced(preset, iterations), &dispatches);
+        println!("\n{preset}, per iteration:\n");
+        if counts {
+            println!("| level | frames | reservations | dispatches | writes | reads |\n|---|---|---|---|---|---|");
+        } else {
+            println!("| level | frames | it/s | dispatches | writes | reads |\n|---|---|---|---|---|---|");
+        }
+        for (k, l) in levels.iter().enumerate() {
+            let [writes, reads] = l.transfers;
+            let middle = if counts { format!("{:.0}", l.reservations) } else { format!("{:.2}", 1.0 / l.seconds) };
+            println!("| {k} | {} | {middle} | {:.0} | {writes:.1} | {reads:.1} |", l.frames, l.dispatches);
+        }
+        let total: f64 = levels.iter().map(|l| l.seconds).sum();
+        if counts {
+            println!("\nmost launched kernels so far: {}", dispatches.most_launched(12));
+        } else {
+            println!("\none iteration at every level: {total:.2} s");
+        }
+    }
 }
 
 /// The trained model, wall seconds and CPU seconds.
@@ -114,8 +287,10 @@ fn tune(args: &[String]) {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
-    if args.first().map(String::as_str) == Some("tune") {
-        return tune(&args[1..]);
+    match args.first().map(String::as_str) {
+        Some("tune") => return tune(&args[1..]),
+        Some(mode @ ("wgpu" | "counts")) => return on_wgpu(&args[1..], mode == "counts"),
+        _ => {}
     }
     let quick = args.iter().any(|a| a == "quick");
     let Some(walk) = load("cmu_12_01_walk_pybvh.bvh") else { return };
@@ -133,8 +308,8 @@ fn main() {
     });
     let per_preset = |name: &str, device: &Device| {
         for preset in [Preset::Fast, Preset::Balanced, Preset::Quality] {
-            let levels = per_level(&walk, preset, device, 5);
-            let row: Vec<String> = levels.iter().map(|(len, s)| format!("{len}f {:.1}", 1.0 / s)).collect();
+            let levels = per_level(&walk, preset, device, Window { warm: 1, n: 5 }, &Dispatches::default());
+            let row: Vec<String> = levels.iter().map(|l| format!("{}f {:.1}", l.frames, 1.0 / l.seconds)).collect();
             println!("{preset:>8} {name}: it/s per level: {}", row.join(", "));
         }
     };

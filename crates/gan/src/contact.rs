@@ -2,6 +2,7 @@
 //! not move. A differentiable forward kinematics of each foot chain, written with burn tensors,
 //! gives world foot velocities from the generated features.
 
+use super::nets::constant;
 use burn::prelude::*;
 
 /// A joint's rotation: a feature (first of its 6D channels) or a constant (6D, two matrix rows).
@@ -50,7 +51,7 @@ impl ContactLoss {
     /// Channel `c` (and the next `n − 1`) of normalised `x` `[1, C, T]`, back in feature units.
     fn channels(&self, x: &Tensor<3>, c: usize, n: usize) -> Tensor<3> {
         let device = x.device();
-        let col = |v: &[f32]| Tensor::<3>::from_data(TensorData::new(v[c..c + n].to_vec(), [1, n, 1]), &device);
+        let col = |v: &[f32]| constant::<3, Float>(TensorData::new(v[c..c + n].to_vec(), [1, n, 1]), &device);
         x.clone().narrow(1, c, n) * col(&self.std) + col(&self.mean)
     }
 
@@ -62,7 +63,7 @@ impl ContactLoss {
             Rotation::Fixed(six) => {
                 let frames = x.dims()[2];
                 let row =
-                    |r: &[f32]| Tensor::<3>::from_data(TensorData::new(r.to_vec(), [1, 3, 1]), &x.device()).repeat_dim(2, frames);
+                    |r: &[f32]| constant::<3, Float>(TensorData::new(r.to_vec(), [1, 3, 1]), &x.device()).repeat_dim(2, frames);
                 (row(&six[..3]), row(&six[3..]))
             }
         };
@@ -97,7 +98,7 @@ impl ContactLoss {
                 // Foot position in the root's frame: o1 + R1 (o2 + R2 (… + R(n-1) on)).
                 let mut p: Option<Tensor<3>> = None;
                 for &(rotation, offset) in foot.joints.iter().rev() {
-                    let o = Tensor::<3>::from_data(TensorData::new(offset.to_vec(), [1, 3, 1]), &device).repeat_dim(2, frames);
+                    let o = constant::<3, Float>(TensorData::new(offset.to_vec(), [1, 3, 1]), &device).repeat_dim(2, frames);
                     p = Some(match p {
                         None => o,
                         // The child's position is rotated by this joint, then offset.

@@ -1,7 +1,7 @@
 //! Generation from a trained pyramid: noise at the level it starts from, then one pass up.
 
 use super::model::Gan;
-use super::nets::{read_async, upload};
+use super::nets::{constant, read_async, upload};
 use super::pyramid;
 use super::rng::{Draws, Rng};
 use super::train::{Upsampler, residual, scaled};
@@ -192,7 +192,7 @@ impl Gan {
                 values[channel * level + t] = weight * value;
             }
         }
-        let keep = Tensor::<3>::from_data(TensorData::new(keep, [1, 1, level]), device);
+        let keep = constant::<3, Float>(TensorData::new(keep, [1, 1, level]), device);
         x * keep + upload(&values, c, level, device)
     }
 

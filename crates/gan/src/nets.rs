@@ -6,8 +6,10 @@ use super::rng::{Draws, Rng};
 use burn::module::Param;
 use burn::prelude::*;
 use burn::tensor::activation::leaky_relu;
+use burn::tensor::kind::Basic;
 use burn::tensor::module::conv1d;
 use burn::tensor::ops::{ConvOptions, PadMode};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub const KERNEL: usize = 5;
 pub const PAD: usize = KERNEL / 2;
@@ -32,8 +34,8 @@ impl Conv {
 
     pub fn from_values(weight: &[f32], bias: &[f32], inputs: usize, outputs: usize, device: &Device) -> Self {
         Conv {
-            weight: Param::from_tensor(Tensor::from_data(TensorData::new(weight.to_vec(), [outputs, inputs, KERNEL]), device)),
-            bias: Param::from_tensor(Tensor::from_data(TensorData::new(bias.to_vec(), [outputs]), device)),
+            weight: Param::from_tensor(constant(TensorData::new(weight.to_vec(), [outputs, inputs, KERNEL]), device)),
+            bias: Param::from_tensor(constant(TensorData::new(bias.to_vec(), [outputs]), device)),
         }
     }
 
@@ -108,18 +110,51 @@ impl Net {
     }
 }
 
+/// Host↔device copies the engine has asked of its devices since the process started: every
+/// upload goes through [`constant`] and every read back through [`read`] or [`read_async`], so a
+/// bench can report them per training iteration (burn's backends count none of their own).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Transfers {
+    /// Host to device.
+    pub writes: usize,
+    /// Device to host.
+    pub reads: usize,
+}
+
+static WRITES: AtomicUsize = AtomicUsize::new(0);
+static READS: AtomicUsize = AtomicUsize::new(0);
+
+impl Transfers {
+    pub fn so_far() -> Transfers {
+        Transfers { writes: WRITES.load(Ordering::Relaxed), reads: READS.load(Ordering::Relaxed) }
+    }
+
+    /// The copies made after `earlier` was taken.
+    pub fn since(self, earlier: Transfers) -> Transfers {
+        Transfers { writes: self.writes - earlier.writes, reads: self.reads - earlier.reads }
+    }
+}
+
+/// Host values as a tensor on `device`: one host→device write.
+pub fn constant<const D: usize, K: Basic>(data: TensorData, device: &Device) -> Tensor<D, K> {
+    WRITES.fetch_add(1, Ordering::Relaxed);
+    Tensor::from_data(data, device)
+}
+
 pub fn read<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    READS.fetch_add(1, Ordering::Relaxed);
     t.into_data().convert::<f32>().try_to_vec::<f32>().expect("f32 tensor")
 }
 
 pub async fn read_async<const D: usize>(t: Tensor<D>) -> Result<Vec<f32>, String> {
+    READS.fetch_add(1, Ordering::Relaxed);
     let data = t.into_data_async().await.map_err(|e| format!("reading a tensor back: {e:?}"))?;
     data.convert::<f32>().try_to_vec::<f32>().map_err(|e| format!("reading a tensor back: {e:?}"))
 }
 
 /// Host matrix (`channels × frames`) to a `[1, channels, frames]` tensor.
 pub fn upload(data: &[f32], channels: usize, frames: usize, device: &Device) -> Tensor<3> {
-    Tensor::from_data(TensorData::new(data.to_vec(), [1, channels, frames]), device)
+    constant(TensorData::new(data.to_vec(), [1, channels, frames]), device)
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@ use super::config::{Config, ReconstructionNoise, Scaling};
 use super::contact::{ContactLayout, ContactLoss};
 use super::losses;
 use super::model::{Gan, LevelWeights, Normalisation};
-use super::nets::{Net, read_async, upload};
+use super::nets::{Net, constant, read_async, upload};
 use super::penalty::gradient_penalty;
 use super::pyramid;
 use super::rng::{Draws, Rng, stream};
@@ -582,10 +582,10 @@ impl Upsampler {
     pub fn new(from: usize, to: usize, device: &Device) -> Self {
         let taps = pyramid::taps(from, to);
         let index = |pick: fn(&(usize, usize, f32)) -> usize| {
-            Tensor::from_ints(TensorData::new(taps.iter().map(|t| pick(t) as i32).collect::<Vec<_>>(), [to]), device)
+            constant(TensorData::new(taps.iter().map(|t| pick(t) as i32).collect::<Vec<_>>(), [to]), device)
         };
         let weight = TensorData::new(taps.iter().map(|t| t.2).collect::<Vec<_>>(), [1, 1, to]);
-        Upsampler { first: index(|t| t.0), second: index(|t| t.1), weight: Tensor::from_data(weight, device) }
+        Upsampler { first: index(|t| t.0), second: index(|t| t.1), weight: constant(weight, device) }
     }
 
     pub fn apply(&self, x: Tensor<3>) -> Tensor<3> {
