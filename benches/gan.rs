@@ -102,6 +102,9 @@ fn reservations_settled() -> usize {
 struct Level {
     frames: usize,
     seconds: f64,
+    /// CPU seconds of the whole process (lavapipe's threads included): fairer than wall time
+    /// on a loaded machine.
+    cpu_seconds: f64,
     dispatches: f64,
     reservations: f64,
     transfers: [f64; 2],
@@ -134,14 +137,16 @@ fn per_level(prepared: &Prepared, preset: Preset, device: &Device, window: Windo
     for &frames in &lengths {
         pollster::block_on(trainer.step(warm)).unwrap();
         let (launched, reserved, moved) = (dispatches.0.load(Ordering::Relaxed), reservations_settled(), Transfers::so_far());
-        let start = Instant::now();
+        let (start, cpu) = (Instant::now(), common::cpu_seconds("/proc/self/stat"));
         pollster::block_on(trainer.step(n)).unwrap();
         let seconds = start.elapsed().as_secs_f64() / n as f64;
+        let cpu_seconds = (common::cpu_seconds("/proc/self/stat") - cpu) / n as f64;
         let moved = Transfers::so_far().since(moved);
         let per = |count: usize| count as f64 / n as f64;
         out.push(Level {
             frames,
             seconds,
+            cpu_seconds,
             dispatches: per(dispatches.0.load(Ordering::Relaxed) - launched),
             reservations: per(reservations_settled() - reserved),
             transfers: [per(moved.writes), per(moved.reads)],
@@ -190,18 +195,19 @@ fn on_wgpu(args: &[String], counts: bool) {
         if counts {
             println!("| level | frames | reservations | dispatches | writes | reads |\n|---|---|---|---|---|---|");
         } else {
-            println!("| level | frames | it/s | dispatches | writes | reads |\n|---|---|---|---|---|---|");
+            println!("| level | frames | it/s | CPU s/it | dispatches | writes | reads |\n|---|---|---|---|---|---|---|");
         }
         for (k, l) in levels.iter().enumerate() {
             let [writes, reads] = l.transfers;
-            let middle = if counts { format!("{:.0}", l.reservations) } else { format!("{:.2}", 1.0 / l.seconds) };
+            let middle =
+                if counts { format!("{:.0}", l.reservations) } else { format!("{:.2} | {:.2}", 1.0 / l.seconds, l.cpu_seconds) };
             println!("| {k} | {} | {middle} | {:.0} | {writes:.1} | {reads:.1} |", l.frames, l.dispatches);
         }
-        let total: f64 = levels.iter().map(|l| l.seconds).sum();
         if counts {
             println!("\nmost launched kernels so far: {}", dispatches.most_launched(12));
         } else {
-            println!("\none iteration at every level: {total:.2} s");
+            let total = |s: fn(&Level) -> f64| levels.iter().map(s).sum::<f64>();
+            println!("\none iteration at every level: {:.2} s wall, {:.2} s CPU", total(|l| l.seconds), total(|l| l.cpu_seconds));
         }
     }
 }
