@@ -35,7 +35,7 @@ pub struct ContactLayout {
     pub scale: f32,
 }
 
-/// The loss, ready for tensors of one device and normalisation.
+/// The loss for one normalisation, described on the host.
 #[derive(Clone, Debug)]
 pub struct ContactLoss {
     layout: ContactLayout,
@@ -48,43 +48,91 @@ impl ContactLoss {
         ContactLoss { layout, mean, std }
     }
 
-    /// Channel `c` (and the next `n − 1`) of normalised `x` `[1, C, T]`, back in feature units.
-    fn channels(&self, x: &Tensor<3>, c: usize, n: usize) -> Tensor<3> {
-        let device = x.device();
-        let col = |v: &[f32]| constant::<3, Float>(TensorData::new(v[c..c + n].to_vec(), [1, n, 1]), &device);
-        x.clone().narrow(1, c, n) * col(&self.std) + col(&self.mean)
+    /// The loss with its constants (normalisation, offsets, fixed rotations) on `device`: uploaded
+    /// once, when a training level starts, so an iteration writes nothing to the device.
+    pub fn on(&self, device: &Device) -> DeviceContactLoss {
+        let column = |v: &[f32]| constant(TensorData::new(v.to_vec(), [1, v.len(), 1]), device);
+        let rows = |rotation: Rotation| match rotation {
+            Rotation::Channel(c) => Rows::Channel(c),
+            Rotation::Fixed(six) => Rows::Fixed(rotation_rows(column(&six[..3]), column(&six[3..]))),
+        };
+        let l = &self.layout;
+        DeviceContactLoss {
+            mean: column(&self.mean),
+            std: column(&self.std),
+            root_rotation: rows(l.root_rotation),
+            feet: l
+                .feet
+                .iter()
+                .map(|foot| {
+                    (foot.joints.iter().map(|&(rotation, offset)| (rows(rotation), column(&offset))).collect(), foot.contact)
+                })
+                .collect(),
+            root: l.root,
+            up: l.up,
+            scale: l.scale,
+        }
+    }
+}
+
+/// A joint's rotation as three row vectors `[1, 3, T]`: from the features, or fixed (`[1, 3, 1]`).
+#[derive(Clone, Debug)]
+enum Rows {
+    Channel(usize),
+    Fixed([Tensor<3>; 3]),
+}
+
+/// [`ContactLoss`] on one device.
+#[derive(Clone, Debug)]
+pub struct DeviceContactLoss {
+    /// The normalisation, `[1, C, 1]`.
+    mean: Tensor<3>,
+    std: Tensor<3>,
+    root_rotation: Rows,
+    /// Per foot: its chain (rotation, offset `[1, 3, 1]` from the parent) and contact channel.
+    feet: Vec<(Vec<(Rows, Tensor<3>)>, usize)>,
+    root: usize,
+    up: usize,
+    scale: f32,
+}
+
+impl DeviceContactLoss {
+    /// Normalised `x` `[1, C, T]` back in feature units.
+    fn denormalised(&self, x: &Tensor<3>) -> Tensor<3> {
+        x.clone() * self.std.clone() + self.mean.clone()
     }
 
-    /// Row-major rotation from 6D (rows a, b → Gram–Schmidt), as three row vectors `[1, 3, T]`.
-    fn rotation(&self, x: &Tensor<3>, rotation: Rotation) -> [Tensor<3>; 3] {
-        let unit = |v: Tensor<3>| v.clone() / v.powi_scalar(2).sum_dim(1).add_scalar(1e-8).sqrt();
-        let (a, b) = match rotation {
-            Rotation::Channel(c) => (self.channels(x, c, 3), self.channels(x, c + 3, 3)),
-            Rotation::Fixed(six) => {
-                let frames = x.dims()[2];
-                let row =
-                    |r: &[f32]| constant::<3, Float>(TensorData::new(r.to_vec(), [1, 3, 1]), &x.device()).repeat_dim(2, frames);
-                (row(&six[..3]), row(&six[3..]))
+    /// A joint's rotation from denormalised features `y`; each channel's rotation is built once
+    /// per call however many foot chains share the joint.
+    fn rotation(&self, y: &Tensor<3>, rows: &Rows, built: &mut Vec<(usize, [Tensor<3>; 3])>) -> [Tensor<3>; 3] {
+        match rows {
+            Rows::Fixed(rows) => rows.clone(),
+            Rows::Channel(c) => {
+                if let Some((_, rows)) = built.iter().find(|(k, _)| k == c) {
+                    return rows.clone();
+                }
+                let rows = rotation_rows(y.clone().narrow(1, *c, 3), y.clone().narrow(1, c + 3, 3));
+                built.push((*c, rows.clone()));
+                rows
             }
-        };
-        let r0 = unit(a);
-        let r1 = unit(b.clone() - r0.clone() * (r0.clone() * b).sum_dim(1));
-        let r2 = cross(&r0, &r1);
-        [r0, r1, r2]
+        }
     }
 
     /// World displacement of each foot from frame t to t + 1, `[1, 3, T − 1]` per foot, in
     /// feature units (the differentiable twin of `Features::foot_positions`' differences).
     pub fn foot_steps(&self, x: &Tensor<3>) -> Vec<Tensor<3>> {
-        let frames = x.dims()[2];
-        let device = x.device();
-        let l = &self.layout;
-        let root = self.rotation(x, l.root_rotation);
+        self.steps(&self.denormalised(x))
+    }
+
+    fn steps(&self, y: &Tensor<3>) -> Vec<Tensor<3>> {
+        let frames = y.dims()[2];
+        let mut built = vec![];
+        let root = self.rotation(y, &self.root_rotation, &mut built);
         // Root displacement per world axis: the ground axes hold it, the up axis is absolute.
         let axes = (0..3)
             .map(|a| {
-                let v = self.channels(x, l.root + a, 1);
-                if a == l.up {
+                let v = y.clone().narrow(1, self.root + a, 1);
+                if a == self.up {
                     v.clone().narrow(2, 1, frames - 1) - v.narrow(2, 0, frames - 1)
                 } else {
                     v.narrow(2, 0, frames - 1)
@@ -92,17 +140,17 @@ impl ContactLoss {
             })
             .collect();
         let step = Tensor::cat(axes, 1);
-        l.feet
+        self.feet
             .iter()
-            .map(|foot| {
+            .map(|(joints, _)| {
                 // Foot position in the root's frame: o1 + R1 (o2 + R2 (… + R(n-1) on)).
                 let mut p: Option<Tensor<3>> = None;
-                for &(rotation, offset) in foot.joints.iter().rev() {
-                    let o = constant::<3, Float>(TensorData::new(offset.to_vec(), [1, 3, 1]), &device).repeat_dim(2, frames);
+                for (rotation, offset) in joints.iter().rev() {
                     p = Some(match p {
-                        None => o,
+                        // The innermost offset spans every frame, so every product after it does.
+                        None => offset.clone().repeat_dim(2, frames),
                         // The child's position is rotated by this joint, then offset.
-                        Some(inner) => o + apply(&self.rotation(x, rotation), &inner),
+                        Some(inner) => offset.clone() + apply(&self.rotation(y, rotation, &mut built), &inner),
                     });
                 }
                 let world = apply(&root, &p.expect("a foot chain has a joint below the root"));
@@ -114,19 +162,28 @@ impl ContactLoss {
     /// Mean over frames and feet of ‖foot velocity‖ / height · sigmoid(12 (contact − 0.5)).
     pub fn loss(&self, x: Tensor<3>) -> Tensor<1> {
         let frames = x.dims()[2];
-        let l = &self.layout;
-        if frames < 2 || l.feet.is_empty() {
+        if frames < 2 || self.feet.is_empty() {
             return Tensor::zeros([1], &x.device());
         }
+        let y = self.denormalised(&x);
         let mut total = Tensor::zeros([1], &x.device());
-        for (foot, moved) in l.feet.iter().zip(self.foot_steps(&x)) {
-            let speed = moved.powi_scalar(2).sum_dim(1).add_scalar(1e-10).sqrt().div_scalar(l.scale);
-            let on = self.channels(&x, foot.contact, 1).narrow(2, 0, frames - 1);
+        for ((_, contact), moved) in self.feet.iter().zip(self.steps(&y)) {
+            let speed = moved.powi_scalar(2).sum_dim(1).add_scalar(1e-10).sqrt().div_scalar(self.scale);
+            let on = y.clone().narrow(1, *contact, 1).narrow(2, 0, frames - 1);
             let weight = burn::tensor::activation::sigmoid(on.sub_scalar(0.5).mul_scalar(12.0));
             total = total + (speed * weight).mean();
         }
-        total.div_scalar(l.feet.len() as f32)
+        total.div_scalar(self.feet.len() as f32)
     }
+}
+
+/// Row-major rotation from 6D (rows a, b → Gram–Schmidt), as three row vectors.
+fn rotation_rows(a: Tensor<3>, b: Tensor<3>) -> [Tensor<3>; 3] {
+    let unit = |v: Tensor<3>| v.clone() / v.powi_scalar(2).sum_dim(1).add_scalar(1e-8).sqrt();
+    let r0 = unit(a);
+    let r1 = unit(b.clone() - r0.clone() * (r0.clone() * b).sum_dim(1));
+    let r2 = cross(&r0, &r1);
+    [r0, r1, r2]
 }
 
 fn component(v: &Tensor<3>, i: usize) -> Tensor<3> {

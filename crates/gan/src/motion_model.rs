@@ -628,7 +628,7 @@ mod tests {
         let f = &prepared.features;
         let (frames, channels) = (f.frames, f.layout.channels);
         // Identity normalisation: the loss reads raw features.
-        let loss = ContactLoss::new(contact_layout(f).unwrap(), vec![0.0; channels], vec![1.0; channels]);
+        let loss = ContactLoss::new(contact_layout(f).unwrap(), vec![0.0; channels], vec![1.0; channels]).on(&device);
         let x = upload(&pyramid::to_channel_major(&f.data, frames, channels), channels, frames, &device);
         let steps = loss.foot_steps(&x);
         let reference = f.foot_positions(&f.data, frames);

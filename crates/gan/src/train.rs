@@ -1,7 +1,7 @@
 //! Level-by-level training, advanced in bounded chunks so a UI can yield, show progress and cancel.
 
 use super::config::{Config, ReconstructionNoise, Scaling};
-use super::contact::{ContactLayout, ContactLoss};
+use super::contact::{ContactLayout, ContactLoss, DeviceContactLoss};
 use super::losses;
 use super::model::{Gan, LevelWeights, Normalisation};
 use super::nets::{Net, constant, read_async, upload};
@@ -147,6 +147,8 @@ struct LevelRun {
     opt_d: ModuleOptimizer,
     real: Tensor<3>,
     rec_noise: Tensor<3>,
+    /// The contact loss's constants on this level's device.
+    contact: Option<DeviceContactLoss>,
     /// Past fakes for the critic (`Config::replay`).
     replay: Vec<Tensor<3>>,
     /// Sum of the loss vectors since the last check, and how many.
@@ -238,7 +240,7 @@ impl Trainer {
                     frozen: &self.frozen,
                     upsamplers: &self.upsamplers,
                 };
-                let losses = Self::iterate(run, &self.config, inputs, &self.contact, &self.device, &mut self.rng);
+                let losses = Self::iterate(run, &self.config, inputs, &self.device, &mut self.rng);
                 run.pending = Some(match run.pending.take() {
                     Some(sum) => sum + losses,
                     None => losses,
@@ -345,6 +347,7 @@ impl Trainer {
             opt_d: opt(),
             real,
             rec_noise,
+            contact: self.contact.as_ref().map(|c| c.on(device)),
             replay: vec![],
             pending: None,
             pending_count: 0,
@@ -354,14 +357,7 @@ impl Trainer {
 
     /// One iteration: `critic_steps` critic updates, then one generator update with the
     /// adversarial, reconstruction and contact losses. Returns the losses on the device.
-    fn iterate(
-        run: &mut LevelRun,
-        config: &Config,
-        inputs: Inputs,
-        contact: &Option<ContactLoss>,
-        device: &Device,
-        rng: &mut Rng,
-    ) -> Tensor<1> {
+    fn iterate(run: &mut LevelRun, config: &Config, inputs: Inputs, device: &Device, rng: &mut Rng) -> Tensor<1> {
         let fake = inputs.fake(&run.g, run.level, rng, device);
         let mut critic_loss = Tensor::zeros([1], device);
         for step in 0..config.critic_steps {
@@ -384,7 +380,7 @@ impl Trainer {
         let rec = residual(&run.g, rec_in, rec_prev);
         let reconstruction = losses::reconstruction(rec, run.real.clone());
         let mut total = adversarial.clone() + reconstruction.clone().mul_scalar(config.lambda_rec);
-        let contact_loss = match contact {
+        let contact_loss = match &run.contact {
             Some(c) if config.lambda_contact > 0.0 => {
                 let l = c.loss(fake.clone());
                 total = total + l.clone().mul_scalar(config.lambda_contact);
