@@ -52,9 +52,11 @@ impl ContactLoss {
     /// once, when a training level starts, so an iteration writes nothing to the device.
     pub fn on(&self, device: &Device) -> DeviceContactLoss {
         let column = |v: &[f32]| constant(TensorData::new(v.to_vec(), [1, v.len(), 1]), device);
+        let picks = |order: [i32; 3]| constant(TensorData::new(order.to_vec(), [3]), device);
+        let cross = Cross { next: picks([1, 2, 0]), after: picks([2, 0, 1]) };
         let rows = |rotation: Rotation| match rotation {
             Rotation::Channel(c) => Rows::Channel(c),
-            Rotation::Fixed(six) => Rows::Fixed(rotation_rows(column(&six[..3]), column(&six[3..]))),
+            Rotation::Fixed(six) => Rows::Fixed(rotation_matrix(column(&six[..3]), column(&six[3..]), &cross)),
         };
         let l = &self.layout;
         DeviceContactLoss {
@@ -71,15 +73,23 @@ impl ContactLoss {
             root: l.root,
             up: l.up,
             scale: l.scale,
+            cross,
         }
     }
 }
 
-/// A joint's rotation as three row vectors `[1, 3, T]`: from the features, or fixed (`[1, 3, 1]`).
+/// A joint's rotation: from the features, or fixed (its matrix, `[3, 3, 1]`).
 #[derive(Clone, Debug)]
 enum Rows {
     Channel(usize),
-    Fixed([Tensor<3>; 3]),
+    Fixed(Tensor<3>),
+}
+
+/// The components a cross product pairs: `(a × b)_i = a_next(i) b_after(i) − a_after(i) b_next(i)`.
+#[derive(Clone, Debug)]
+struct Cross {
+    next: Tensor<1, Int>,
+    after: Tensor<1, Int>,
 }
 
 /// [`ContactLoss`] on one device.
@@ -94,6 +104,7 @@ pub struct DeviceContactLoss {
     root: usize,
     up: usize,
     scale: f32,
+    cross: Cross,
 }
 
 impl DeviceContactLoss {
@@ -102,18 +113,18 @@ impl DeviceContactLoss {
         x.clone() * self.std.clone() + self.mean.clone()
     }
 
-    /// A joint's rotation from denormalised features `y`; each channel's rotation is built once
-    /// per call however many foot chains share the joint.
-    fn rotation(&self, y: &Tensor<3>, rows: &Rows, built: &mut Vec<(usize, [Tensor<3>; 3])>) -> [Tensor<3>; 3] {
+    /// A joint's rotation matrix from denormalised features `y`; each channel's is built once per
+    /// call however many foot chains share the joint.
+    fn rotation(&self, y: &Tensor<3>, rows: &Rows, built: &mut Vec<(usize, Tensor<3>)>) -> Tensor<3> {
         match rows {
-            Rows::Fixed(rows) => rows.clone(),
+            Rows::Fixed(matrix) => matrix.clone(),
             Rows::Channel(c) => {
-                if let Some((_, rows)) = built.iter().find(|(k, _)| k == c) {
-                    return rows.clone();
+                if let Some((_, matrix)) = built.iter().find(|(k, _)| k == c) {
+                    return matrix.clone();
                 }
-                let rows = rotation_rows(y.clone().narrow(1, *c, 3), y.clone().narrow(1, c + 3, 3));
-                built.push((*c, rows.clone()));
-                rows
+                let matrix = rotation_matrix(y.clone().narrow(1, *c, 3), y.clone().narrow(1, c + 3, 3), &self.cross);
+                built.push((*c, matrix.clone()));
+                matrix
             }
         }
     }
@@ -177,26 +188,19 @@ impl DeviceContactLoss {
     }
 }
 
-/// Row-major rotation from 6D (rows a, b → Gram–Schmidt), as three row vectors.
-fn rotation_rows(a: Tensor<3>, b: Tensor<3>) -> [Tensor<3>; 3] {
+/// Row-major rotation from 6D (rows a, b → Gram–Schmidt), `[3, 3, T]`: rows along the first axis.
+fn rotation_matrix(a: Tensor<3>, b: Tensor<3>, cross: &Cross) -> Tensor<3> {
     let unit = |v: Tensor<3>| v.clone() / v.powi_scalar(2).sum_dim(1).add_scalar(1e-8).sqrt();
     let r0 = unit(a);
     let r1 = unit(b.clone() - r0.clone() * (r0.clone() * b).sum_dim(1));
-    let r2 = cross(&r0, &r1);
-    [r0, r1, r2]
+    let pick = |v: &Tensor<3>, order: &Tensor<1, Int>| v.clone().select(1, order.clone());
+    let r2 = pick(&r0, &cross.next) * pick(&r1, &cross.after) - pick(&r0, &cross.after) * pick(&r1, &cross.next);
+    Tensor::cat(vec![r0, r1, r2], 0)
 }
 
-fn component(v: &Tensor<3>, i: usize) -> Tensor<3> {
-    v.clone().narrow(1, i, 1)
-}
-
-fn cross(a: &Tensor<3>, b: &Tensor<3>) -> Tensor<3> {
-    let (a0, a1, a2) = (component(a, 0), component(a, 1), component(a, 2));
-    let (b0, b1, b2) = (component(b, 0), component(b, 1), component(b, 2));
-    Tensor::cat(vec![a1.clone() * b2.clone() - a2.clone() * b1.clone(), a2 * b0.clone() - a0.clone() * b2, a0 * b1 - a1 * b0], 1)
-}
-
-/// `R v` with `R` given as rows.
-fn apply(rows: &[Tensor<3>; 3], v: &Tensor<3>) -> Tensor<3> {
-    Tensor::cat(rows.iter().map(|r| (r.clone() * v.clone()).sum_dim(1)).collect(), 1)
+/// `R v`, `[1, 3, T]`, for a rotation matrix `R` and a vector `v` `[1, 3, T]`: one product and
+/// one sum over the whole matrix.
+fn apply(matrix: &Tensor<3>, v: &Tensor<3>) -> Tensor<3> {
+    let frames = v.dims()[2];
+    (matrix.clone() * v.clone()).sum_dim(1).reshape([1, 3, frames])
 }
