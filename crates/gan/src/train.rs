@@ -363,10 +363,12 @@ impl Trainer {
         for step in 0..config.critic_steps {
             let seen = if config.fresh_fakes && step > 0 { inputs.fake(&run.g, run.level, rng, device) } else { fake.clone() };
             let seen = replay(&mut run.replay, config.replay, seen.detach(), rng);
-            let d_real = run.d.forward(run.real.clone()).mean();
-            let d_fake = run.d.forward(seen.clone()).mean();
+            // Real and fake through the critic as one batch of two: each one's mean score, in one pass.
+            let frames = run.real.dims()[2];
+            let scores = run.d.forward(Tensor::cat(vec![run.real.clone(), seen.clone()], 0)).reshape([2, frames]).mean_dim(1);
+            let (d_real, d_fake) = (scores.clone().narrow(0, 0, 1), scores.narrow(0, 1, 1));
             let gp = gradient_penalty(&run.d, run.real.clone(), seen, rng.unit());
-            let loss = (d_fake - d_real).mul_scalar(0.5) + gp.mul_scalar(config.lambda_gp);
+            let loss = (d_fake - d_real).reshape([1]).mul_scalar(0.5) + gp.mul_scalar(config.lambda_gp);
             critic_loss = loss.clone().detach();
             let grads = GradientsParams::from_grads(loss.backward(), &run.d);
             run.d = run.opt_d.step(run.lr, run.d.clone(), grads);
