@@ -56,7 +56,7 @@ impl ContactLoss {
         let cross = Cross { next: picks([1, 2, 0]), after: picks([2, 0, 1]) };
         let rows = |rotation: Rotation| match rotation {
             Rotation::Channel(c) => Rows::Channel(c),
-            Rotation::Fixed(six) => Rows::Fixed(rotation_matrix(column(&six[..3]), column(&six[3..]), &cross)),
+            Rotation::Fixed(six) => Rows::Fixed(Box::new(rotation_matrix(column(&six[..3]), column(&six[3..]), &cross))),
         };
         let l = &self.layout;
         DeviceContactLoss {
@@ -82,7 +82,7 @@ impl ContactLoss {
 #[derive(Clone, Debug)]
 enum Rows {
     Channel(usize),
-    Fixed(Tensor<3>),
+    Fixed(Box<Tensor<3>>),
 }
 
 /// The components a cross product pairs: `(a × b)_i = a_next(i) b_after(i) − a_after(i) b_next(i)`.
@@ -117,7 +117,7 @@ impl DeviceContactLoss {
     /// call however many foot chains share the joint.
     fn rotation(&self, y: &Tensor<3>, rows: &Rows, built: &mut Vec<(usize, Tensor<3>)>) -> Tensor<3> {
         match rows {
-            Rows::Fixed(matrix) => matrix.clone(),
+            Rows::Fixed(matrix) => *matrix.clone(),
             Rows::Channel(c) => {
                 if let Some((_, matrix)) = built.iter().find(|(k, _)| k == c) {
                     return matrix.clone();
