@@ -8,7 +8,7 @@ use burn::prelude::*;
 use burn::tensor::activation::leaky_relu;
 use burn::tensor::kind::Basic;
 use burn::tensor::module::conv1d;
-use burn::tensor::ops::{ConvOptions, PadMode};
+use burn::tensor::ops::ConvOptions;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub const KERNEL: usize = 5;
@@ -44,7 +44,8 @@ impl Conv {
     }
 
     fn apply(&self, x: Tensor<3>, weight: Tensor<3>, bias: Tensor<1>) -> Tensor<3> {
-        conv1d(x.pad([(PAD, PAD)], PadMode::Edge), weight, Some(bias), ConvOptions::new([1], [0], [1], 1))
+        let padded = x.clone().select(2, edge_frames(x.dims()[2], &x.device()));
+        conv1d(padded, weight, Some(bias), ConvOptions::new([1], [0], [1], 1))
     }
 
     pub fn inputs(&self) -> usize {
@@ -54,6 +55,13 @@ impl Conv {
     pub fn outputs(&self) -> usize {
         self.weight.val().dims()[0]
     }
+}
+
+/// Replicate padding by `PAD` frames at both ends as one gather: the frame each padded frame
+/// copies, the clip's own clamped at its ends (built on the device, so nothing is uploaded).
+/// burn's `PadMode::Edge` is a copy per side and a fill, forward and backward.
+pub fn edge_frames(frames: usize, device: &Device) -> Tensor<1, Int> {
+    Tensor::arange(0..(frames + 2 * PAD) as i64, device).sub_scalar(PAD as i64).clamp(0, frames as i64 - 1)
 }
 
 /// A generator or a critic: `widths[0] → widths[1] → … → widths[n]` channels.

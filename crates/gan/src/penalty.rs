@@ -7,8 +7,9 @@
 //! slopes are piecewise constant, so holding them fixed is exact, and the whole expression stays on
 //! the tape: one ordinary backward gives ∂GP/∂θ.
 
-use super::nets::{Net, PAD, SLOPE};
+use super::nets::{Net, SLOPE, edge_frames};
 use burn::prelude::*;
+use burn::tensor::IndexingUpdateOp;
 use burn::tensor::module::conv_transpose1d;
 use burn::tensor::ops::ConvTransposeOptions;
 
@@ -31,18 +32,12 @@ pub fn critic_input_gradient(critic: &Net, x: Tensor<3>) -> Tensor<3> {
     g
 }
 
-/// Adjoint of replicate padding by `PAD`: the padded copies' gradients flow back to the edge frames.
+/// Adjoint of replicate padding by `PAD`: each padded frame's gradient added back onto the frame
+/// it copied ([`edge_frames`]), in one scatter.
 fn fold_edge_padding(g: Tensor<3>, frames: usize) -> Tensor<3> {
-    if frames == 1 {
-        return g.sum_dim(2);
-    }
-    let first = g.clone().narrow(2, 0, PAD + 1).sum_dim(2);
-    let last = g.clone().narrow(2, frames + PAD - 1, PAD + 1).sum_dim(2);
-    if frames == 2 {
-        return Tensor::cat(vec![first, last], 2);
-    }
-    let middle = g.narrow(2, PAD + 1, frames - 2);
-    Tensor::cat(vec![first, middle, last], 2)
+    let [batch, channels, _] = g.dims();
+    let device = g.device();
+    Tensor::zeros([batch, channels, frames], &device).select_assign(2, edge_frames(frames, &device), g, IndexingUpdateOp::Add)
 }
 
 /// GANimator's penalty: one interpolation weight `alpha` for the batch, the gradient's norm over
