@@ -108,6 +108,9 @@ struct Level {
     dispatches: f64,
     reservations: f64,
     transfers: [f64; 2],
+    /// The losses over the window's last check: the same seed gives the same figures whatever
+    /// the device runs, so they show a change of kernels left the training alone.
+    losses: motif_gan::Losses,
 }
 
 /// How a level is measured: `warm` iterations first (its kernels compile), then `n`, then one
@@ -138,7 +141,7 @@ fn per_level(prepared: &Prepared, preset: Preset, device: &Device, window: Windo
         pollster::block_on(trainer.step(warm)).unwrap();
         let (launched, reserved, moved) = (dispatches.0.load(Ordering::Relaxed), reservations_settled(), Transfers::so_far());
         let (start, cpu) = (Instant::now(), common::cpu_seconds("/proc/self/stat"));
-        pollster::block_on(trainer.step(n)).unwrap();
+        let losses = pollster::block_on(trainer.step(n)).unwrap().losses;
         let seconds = start.elapsed().as_secs_f64() / n as f64;
         let cpu_seconds = (common::cpu_seconds("/proc/self/stat") - cpu) / n as f64;
         let moved = Transfers::so_far().since(moved);
@@ -150,6 +153,7 @@ fn per_level(prepared: &Prepared, preset: Preset, device: &Device, window: Windo
             dispatches: per(dispatches.0.load(Ordering::Relaxed) - launched),
             reservations: per(reservations_settled() - reserved),
             transfers: [per(moved.writes), per(moved.reads)],
+            losses,
         });
         pollster::block_on(trainer.step(1)).unwrap();
     }
@@ -195,13 +199,21 @@ fn on_wgpu(args: &[String], counts: bool) {
         if counts {
             println!("| level | frames | reservations | dispatches | writes | reads |\n|---|---|---|---|---|---|");
         } else {
-            println!("| level | frames | it/s | CPU s/it | dispatches | writes | reads |\n|---|---|---|---|---|---|---|");
+            println!(
+                "| level | frames | it/s | CPU s/it | dispatches | writes | reads | critic | reconstruction | contact |\n|---|---|---|---|---|---|---|---|---|---|"
+            );
         }
         for (k, l) in levels.iter().enumerate() {
             let [writes, reads] = l.transfers;
             let middle =
                 if counts { format!("{:.0}", l.reservations) } else { format!("{:.2} | {:.2}", 1.0 / l.seconds, l.cpu_seconds) };
-            println!("| {k} | {} | {middle} | {:.0} | {writes:.1} | {reads:.1} |", l.frames, l.dispatches);
+            let losses = if counts {
+                String::new()
+            } else {
+                let motif_gan::Losses { critic, reconstruction, contact, .. } = l.losses;
+                format!(" {critic:.4} | {reconstruction:.4} | {contact:.4} |")
+            };
+            println!("| {k} | {} | {middle} | {:.0} | {writes:.1} | {reads:.1} |{losses}", l.frames, l.dispatches);
         }
         if counts {
             println!("\nmost launched kernels so far: {}", dispatches.most_launched(12));
