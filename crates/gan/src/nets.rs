@@ -6,8 +6,10 @@ use super::rng::{Draws, Rng};
 use burn::module::Param;
 use burn::prelude::*;
 use burn::tensor::activation::leaky_relu;
+use burn::tensor::kind::Basic;
 use burn::tensor::module::conv1d;
-use burn::tensor::ops::{ConvOptions, PadMode};
+use burn::tensor::ops::ConvOptions;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub const KERNEL: usize = 5;
 pub const PAD: usize = KERNEL / 2;
@@ -32,8 +34,8 @@ impl Conv {
 
     pub fn from_values(weight: &[f32], bias: &[f32], inputs: usize, outputs: usize, device: &Device) -> Self {
         Conv {
-            weight: Param::from_tensor(Tensor::from_data(TensorData::new(weight.to_vec(), [outputs, inputs, KERNEL]), device)),
-            bias: Param::from_tensor(Tensor::from_data(TensorData::new(bias.to_vec(), [outputs]), device)),
+            weight: Param::from_tensor(constant(TensorData::new(weight.to_vec(), [outputs, inputs, KERNEL]), device)),
+            bias: Param::from_tensor(constant(TensorData::new(bias.to_vec(), [outputs]), device)),
         }
     }
 
@@ -42,7 +44,8 @@ impl Conv {
     }
 
     fn apply(&self, x: Tensor<3>, weight: Tensor<3>, bias: Tensor<1>) -> Tensor<3> {
-        conv1d(x.pad([(PAD, PAD)], PadMode::Edge), weight, Some(bias), ConvOptions::new([1], [0], [1], 1))
+        let padded = x.clone().select(2, edge_frames(x.dims()[2], &x.device()));
+        conv1d(padded, weight, Some(bias), ConvOptions::new([1], [0], [1], 1))
     }
 
     pub fn inputs(&self) -> usize {
@@ -52,6 +55,13 @@ impl Conv {
     pub fn outputs(&self) -> usize {
         self.weight.val().dims()[0]
     }
+}
+
+/// Replicate padding by `PAD` frames at both ends as one gather: the frame each padded frame
+/// copies, the clip's own clamped at its ends (built on the device, so nothing is uploaded).
+/// burn's `PadMode::Edge` is a copy per side and a fill, forward and backward.
+pub fn edge_frames(frames: usize, device: &Device) -> Tensor<1, Int> {
+    Tensor::arange(0..(frames + 2 * PAD) as i64, device).sub_scalar(PAD as i64).clamp(0, frames as i64 - 1)
 }
 
 /// A generator or a critic: `widths[0] → widths[1] → … → widths[n]` channels.
@@ -108,18 +118,51 @@ impl Net {
     }
 }
 
+/// Host↔device copies the engine has asked of its devices since the process started: every
+/// upload goes through [`constant`] and every read back through [`read`] or [`read_async`], so a
+/// bench can report them per training iteration (burn's backends count none of their own).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Transfers {
+    /// Host to device.
+    pub writes: usize,
+    /// Device to host.
+    pub reads: usize,
+}
+
+static WRITES: AtomicUsize = AtomicUsize::new(0);
+static READS: AtomicUsize = AtomicUsize::new(0);
+
+impl Transfers {
+    pub fn so_far() -> Transfers {
+        Transfers { writes: WRITES.load(Ordering::Relaxed), reads: READS.load(Ordering::Relaxed) }
+    }
+
+    /// The copies made after `earlier` was taken.
+    pub fn since(self, earlier: Transfers) -> Transfers {
+        Transfers { writes: self.writes - earlier.writes, reads: self.reads - earlier.reads }
+    }
+}
+
+/// Host values as a tensor on `device`: one host→device write.
+pub fn constant<const D: usize, K: Basic>(data: TensorData, device: &Device) -> Tensor<D, K> {
+    WRITES.fetch_add(1, Ordering::Relaxed);
+    Tensor::from_data(data, device)
+}
+
 pub fn read<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    READS.fetch_add(1, Ordering::Relaxed);
     t.into_data().convert::<f32>().try_to_vec::<f32>().expect("f32 tensor")
 }
 
 pub async fn read_async<const D: usize>(t: Tensor<D>) -> Result<Vec<f32>, String> {
+    READS.fetch_add(1, Ordering::Relaxed);
     let data = t.into_data_async().await.map_err(|e| format!("reading a tensor back: {e:?}"))?;
     data.convert::<f32>().try_to_vec::<f32>().map_err(|e| format!("reading a tensor back: {e:?}"))
 }
 
 /// Host matrix (`channels × frames`) to a `[1, channels, frames]` tensor.
 pub fn upload(data: &[f32], channels: usize, frames: usize, device: &Device) -> Tensor<3> {
-    Tensor::from_data(TensorData::new(data.to_vec(), [1, channels, frames]), device)
+    constant(TensorData::new(data.to_vec(), [1, channels, frames]), device)
 }
 
 #[cfg(test)]

@@ -1,10 +1,10 @@
 //! Level-by-level training, advanced in bounded chunks so a UI can yield, show progress and cancel.
 
 use super::config::{Config, ReconstructionNoise, Scaling};
-use super::contact::{ContactLayout, ContactLoss};
+use super::contact::{ContactLayout, ContactLoss, DeviceContactLoss};
 use super::losses;
 use super::model::{Gan, LevelWeights, Normalisation};
-use super::nets::{Net, read_async, upload};
+use super::nets::{Net, constant, read_async, upload};
 use super::penalty::gradient_penalty;
 use super::pyramid;
 use super::rng::{Draws, Rng, stream};
@@ -147,6 +147,8 @@ struct LevelRun {
     opt_d: ModuleOptimizer,
     real: Tensor<3>,
     rec_noise: Tensor<3>,
+    /// The contact loss's constants on this level's device.
+    contact: Option<DeviceContactLoss>,
     /// Past fakes for the critic (`Config::replay`).
     replay: Vec<Tensor<3>>,
     /// Sum of the loss vectors since the last check, and how many.
@@ -238,7 +240,7 @@ impl Trainer {
                     frozen: &self.frozen,
                     upsamplers: &self.upsamplers,
                 };
-                let losses = Self::iterate(run, &self.config, inputs, &self.contact, &self.device, &mut self.rng);
+                let losses = Self::iterate(run, &self.config, inputs, &self.device, &mut self.rng);
                 run.pending = Some(match run.pending.take() {
                     Some(sum) => sum + losses,
                     None => losses,
@@ -345,6 +347,7 @@ impl Trainer {
             opt_d: opt(),
             real,
             rec_noise,
+            contact: self.contact.as_ref().map(|c| c.on(device)),
             replay: vec![],
             pending: None,
             pending_count: 0,
@@ -354,23 +357,18 @@ impl Trainer {
 
     /// One iteration: `critic_steps` critic updates, then one generator update with the
     /// adversarial, reconstruction and contact losses. Returns the losses on the device.
-    fn iterate(
-        run: &mut LevelRun,
-        config: &Config,
-        inputs: Inputs,
-        contact: &Option<ContactLoss>,
-        device: &Device,
-        rng: &mut Rng,
-    ) -> Tensor<1> {
+    fn iterate(run: &mut LevelRun, config: &Config, inputs: Inputs, device: &Device, rng: &mut Rng) -> Tensor<1> {
         let fake = inputs.fake(&run.g, run.level, rng, device);
         let mut critic_loss = Tensor::zeros([1], device);
         for step in 0..config.critic_steps {
             let seen = if config.fresh_fakes && step > 0 { inputs.fake(&run.g, run.level, rng, device) } else { fake.clone() };
             let seen = replay(&mut run.replay, config.replay, seen.detach(), rng);
-            let d_real = run.d.forward(run.real.clone()).mean();
-            let d_fake = run.d.forward(seen.clone()).mean();
+            // Real and fake through the critic as one batch of two: each one's mean score, in one pass.
+            let frames = run.real.dims()[2];
+            let scores = run.d.forward(Tensor::cat(vec![run.real.clone(), seen.clone()], 0)).reshape([2, frames]).mean_dim(1);
+            let (d_real, d_fake) = (scores.clone().narrow(0, 0, 1), scores.narrow(0, 1, 1));
             let gp = gradient_penalty(&run.d, run.real.clone(), seen, rng.unit());
-            let loss = (d_fake - d_real).mul_scalar(0.5) + gp.mul_scalar(config.lambda_gp);
+            let loss = (d_fake - d_real).reshape([1]).mul_scalar(0.5) + gp.mul_scalar(config.lambda_gp);
             critic_loss = loss.clone().detach();
             let grads = GradientsParams::from_grads(loss.backward(), &run.d);
             run.d = run.opt_d.step(run.lr, run.d.clone(), grads);
@@ -384,7 +382,7 @@ impl Trainer {
         let rec = residual(&run.g, rec_in, rec_prev);
         let reconstruction = losses::reconstruction(rec, run.real.clone());
         let mut total = adversarial.clone() + reconstruction.clone().mul_scalar(config.lambda_rec);
-        let contact_loss = match contact {
+        let contact_loss = match &run.contact {
             Some(c) if config.lambda_contact > 0.0 => {
                 let l = c.loss(fake.clone());
                 total = total + l.clone().mul_scalar(config.lambda_contact);
@@ -582,10 +580,10 @@ impl Upsampler {
     pub fn new(from: usize, to: usize, device: &Device) -> Self {
         let taps = pyramid::taps(from, to);
         let index = |pick: fn(&(usize, usize, f32)) -> usize| {
-            Tensor::from_ints(TensorData::new(taps.iter().map(|t| pick(t) as i32).collect::<Vec<_>>(), [to]), device)
+            constant(TensorData::new(taps.iter().map(|t| pick(t) as i32).collect::<Vec<_>>(), [to]), device)
         };
         let weight = TensorData::new(taps.iter().map(|t| t.2).collect::<Vec<_>>(), [1, 1, to]);
-        Upsampler { first: index(|t| t.0), second: index(|t| t.1), weight: Tensor::from_data(weight, device) }
+        Upsampler { first: index(|t| t.0), second: index(|t| t.1), weight: constant(weight, device) }
     }
 
     pub fn apply(&self, x: Tensor<3>) -> Tensor<3> {
