@@ -3,9 +3,9 @@
 //! legs), blending in and out with a smoothstep over a sixth of a second; a toe held below a
 //! moving ankle turns the ankle to stay put. Nothing in it may change in one frame: a knee bends
 //! about the leg's mean axis, its last reach is eased, plants sit no lower than their floor, and
-//! overlapping blends glide from one plant to the next (a 120 fps clip shows any step as jerk). Between two plants, a foot that skims the floor is lifted as high
-//! as it swings in the clip, along a sine arch, the lift smoothed over a few frames. Runs on the
-//! host in milliseconds.
+//! overlapping blends glide from one plant to the next (a 120 fps clip shows any step as jerk).
+//! Between two plants, a foot that skims the floor is lifted as high as it swings in the clip,
+//! along a sine arch, the lift smoothed over a few frames. Runs on the host in milliseconds.
 
 use super::drift::box_blur;
 use glam::{Quat, Vec3};
@@ -17,8 +17,7 @@ use motif_motion::{Motion, ik};
 const SOFT_REACH: f32 = 0.02;
 
 /// Seconds over which a plant blends in before and out after a contact run (5 frames at the
-/// working rate). A count of frames made the blend 4× as fast on a 120 fps clip, and its jerk
-/// 64×: the foot fix then tripled a jump's jitter (issue 9's notes).
+/// working rate): in frames, a blend ran 4× as fast on a 120 fps clip as on a 30 fps one.
 const BLEND_SECONDS: f64 = 5.0 / 30.0;
 
 /// [`BLEND_SECONDS`] in frames of `motion`.
