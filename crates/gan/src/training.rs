@@ -54,6 +54,11 @@ impl Training {
         self.kept.is_some()
     }
 
+    /// Whether a whole training has finished (what [`Training::finish`] gives when stopped early).
+    pub fn has_finished_model(&self) -> bool {
+        !self.checked.is_empty()
+    }
+
     /// Runs up to `iterations` iterations; when the last level ends, runs the pace check, and
     /// where it fails starts again from the next seed (the progress then starts from 0).
     pub async fn step(&mut self, iterations: usize) -> Result<Progress, TrainError> {
@@ -66,8 +71,7 @@ impl Training {
         let passed = self.config.pace_limit <= 0.0 || pace.ratio <= self.config.pace_limit;
         self.checked.push((model, pace));
         if passed || self.checked.len() > MAX_RETRAINS {
-            let calmest = (0..self.checked.len()).min_by(|&a, &b| self.checked[a].1.ratio.total_cmp(&self.checked[b].1.ratio));
-            self.kept = Some(if passed { self.checked.len() - 1 } else { calmest.unwrap() });
+            self.kept = if passed { Some(self.checked.len() - 1) } else { self.calmest() };
             return Ok(progress);
         }
         self.config.seed += 1;
@@ -102,12 +106,18 @@ impl Training {
             .collect()
     }
 
-    /// The kept model; before the end, the levels trained so far of the training under way.
+    /// The kept model. Stopped before the end: the calmest finished training, if one failed the
+    /// check already (a whole model beats part of the next), else the levels trained so far.
     pub fn finish(mut self) -> Result<Model, TrainError> {
-        match self.kept {
+        match self.kept.or_else(|| self.calmest()) {
             Some(k) => Ok(self.checked.swap_remove(k).0),
             None => Ok(self.prepared.into_model(self.trainer.finish()?)),
         }
+    }
+
+    /// The finished training whose fastest joint is the slowest.
+    fn calmest(&self) -> Option<usize> {
+        (0..self.checked.len()).min_by(|&a, &b| self.checked[a].1.ratio.total_cmp(&self.checked[b].1.ratio))
     }
 }
 
@@ -147,6 +157,20 @@ mod tests {
         }
         let paces = training.checked.iter().map(|(_, pace)| pace.clone()).collect();
         (paces, training.notes(), training.finish().unwrap())
+    }
+
+    #[test]
+    fn stopped_during_a_retrain_the_finished_model_is_kept() {
+        let prepared = Prepared::new(&walk(90), FeatureOptions::default()).unwrap();
+        let config = Config { pace_limit: 1e-9, seed: 7, ..Config::preset(Preset::Tiny) };
+        let mut training = Training::new(prepared, config, &Device::flex()).unwrap();
+        while training.checked.is_empty() {
+            pollster::block_on(training.step(50)).unwrap();
+        }
+        pollster::block_on(training.step(1)).unwrap();
+        let first = training.checked[0].0.clone();
+        assert!(!training.is_done() && training.trainer().progress().iteration > 0, "stopped inside seed 8's training");
+        assert_eq!(training.finish().unwrap(), first, "seed 7's whole model, not seed 8's first level");
     }
 
     #[test]

@@ -74,6 +74,12 @@ impl TrainingRun {
         Ok(TrainedModel { model, clip: self.clip })
     }
 
+    /// Whether a cancel now keeps a whole model (one that failed the pace check) rather than part
+    /// of the next.
+    pub fn has_finished_model(&self) -> bool {
+        self.training.has_finished_model()
+    }
+
     /// What the pace check did (a retrain with the next seed), as sentences for the page.
     pub fn notes(&self) -> Vec<String> {
         self.training.notes()

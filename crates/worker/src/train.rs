@@ -77,7 +77,10 @@ pub async fn run(
             slice_start = now_ms();
         }
     }
-    let cancelled = cancel.get().then(|| "cancelled: the levels trained so far are used".to_string());
+    let cancelled = cancel.get().then(|| match training.has_finished_model() {
+        true => "cancelled: the calmest finished training is used".to_string(),
+        false => "cancelled: the levels trained so far are used".to_string(),
+    });
     let notes = moved.into_iter().chain(training.notes()).chain(cancelled);
     let note = notes.collect::<Vec<_>>().join("; ");
     let note = if note.is_empty() { "trained".into() } else { note };
