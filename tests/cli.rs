@@ -114,6 +114,35 @@ fn eval_of_several_results_prints_a_table_and_inter_sample_diversity() {
 }
 
 #[test]
+fn eval_per_joint_finds_the_joint_that_jumps() {
+    let file = swinging_file("swing-joints.bvh", 90);
+    let text = std::fs::read_to_string(&file).unwrap();
+    // One frame of the hips turned 15° further: the foot below jumps there and back.
+    let rows: Vec<&str> = text.lines().collect();
+    let at = rows.len() - 90 + 45;
+    let jumped: Vec<String> = rows[at].split(' ').map(String::from).collect();
+    let turned = format!(
+        "{} {} {} {} {}",
+        jumped[0],
+        jumped[1],
+        jumped[2],
+        jumped[3].parse::<f32>().unwrap() + 15.0,
+        jumped[4..].join(" ")
+    );
+    let spiked = scratch("swing-joints-spiked.bvh");
+    std::fs::write(&spiked, text.replace(rows[at], &turned)).unwrap();
+    let out = motif(&["eval", &file, spiked.to_str().unwrap(), "--joints"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8(out.stdout).unwrap();
+    let first = table.lines().find(|l| l.starts_with("| ") && !l.starts_with("| joint")).unwrap();
+    let cells: Vec<&str> = first.split('|').map(str::trim).collect();
+    assert_eq!(cells[1], "LeftFoot", "the jerkiest joint first: {table}");
+    assert!(cells[3].parse::<f64>().unwrap() > 2.0, "its jitter over the original's: {table}");
+    let frame: usize = cells[5].parse().unwrap();
+    assert!((45..=48).contains(&frame), "the jerk peaks at the turned frame: {table}");
+}
+
+#[test]
 fn eval_refuses_a_result_on_an_unrelated_skeleton() {
     let file = swinging_file("swing-unrelated.bvh", 90);
     let other = scratch("other.bvh");

@@ -17,6 +17,10 @@ pub struct Args {
     /// The locks and loop the results were made with: their seams are scored too.
     #[command(flatten)]
     pub constraints: ConstraintArgs,
+    /// Also score each joint (results on the original's skeleton): speed and jitter over the
+    /// original's, and its largest jerk, jerkiest first. Finds the joint that jumps.
+    #[arg(long)]
+    pub joints: bool,
 }
 
 pub fn run(args: Args) -> Result<(), Failure> {
@@ -38,18 +42,16 @@ pub fn run(args: Args) -> Result<(), Failure> {
         }
         results.push((path, metrics, result));
     }
+    if args.joints {
+        for (path, _, result) in &results {
+            print_joints(path, &original, result)?;
+        }
+    }
     let constraints = args.constraints.resolve(&original);
     let mut seams = Vec::new();
     if !constraints.is_empty() {
         for (path, _, result) in &results {
-            // The same joints in the same tree (a written file may round its offsets).
-            let tree = |m: &Motion| m.skeleton.joints.iter().map(|j| (j.name.clone(), j.parent)).collect::<Vec<_>>();
-            if tree(result) != tree(&original) {
-                return Err(Failure(format!(
-                    "{}: --lock and --loop scores need a result on the original's skeleton",
-                    path.display()
-                )));
-            }
+            same_tree(path, &original, result, "--lock and --loop scores")?;
             let placements =
                 constraints.place(original.frames(), result.frames()).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
             seams.push((path, score_constraints(&original, result, &placements, constraints.looping.is_some())));
@@ -105,4 +107,36 @@ fn list(names: &[String]) -> String {
 /// The performance in a BVH file: a leading T-pose reference frame is not part of it.
 pub fn read_motion(path: &Path) -> Result<Motion, Failure> {
     Ok(Motion::from_bvh(&read_bvh(path)?).without_reference_pose())
+}
+
+/// Refuses a result on another skeleton than the original's for `what`. The same joints in the
+/// same tree is enough: a written file may round its offsets.
+fn same_tree(path: &Path, original: &Motion, result: &Motion, what: &str) -> Result<(), Failure> {
+    let tree = |m: &Motion| m.skeleton.joints.iter().map(|j| (j.name.clone(), j.parent)).collect::<Vec<_>>();
+    match tree(result) == tree(original) {
+        true => Ok(()),
+        false => Err(Failure(format!("{}: {what} need a result on the original's skeleton", path.display()))),
+    }
+}
+
+/// `--joints`: one row per joint of `result`, jerkiest first.
+fn print_joints(path: &Path, original: &Motion, result: &Motion) -> Result<(), Failure> {
+    same_tree(path, original, result, "--joints scores")?;
+    let mut rows = motif_metrics::per_joint(original, result);
+    rows.sort_by(|a, b| b.jitter_ratio.total_cmp(&a.jitter_ratio));
+    let ratio = |v: f64| if v.is_finite() { format!("{v:.2}") } else { "–".into() };
+    println!("{}: per joint, over the original's (– where the original's joint is still)", path.display());
+    println!("| joint | speed | jitter | peak jerk | at frame |");
+    println!("|---|---:|---:|---:|---:|");
+    for row in rows {
+        let name = &original.skeleton.joints[row.joint].name;
+        println!(
+            "| {name} | {} | {} | {} | {} |",
+            ratio(row.speed_ratio),
+            ratio(row.jitter_ratio),
+            ratio(row.peak_ratio),
+            row.peak_frame
+        );
+    }
+    Ok(())
 }

@@ -29,19 +29,38 @@ pub fn joint_speeds(positions: &[Vec3], joints: usize, frame_time: f64) -> Vec<f
 
 /// Mean magnitude of the third finite difference (jerk) over all joints, units per second³.
 pub fn mean_jerk(positions: &[Vec3], joints: usize, frame_time: f64) -> f64 {
+    let jerks = joint_jerks(positions, joints, frame_time);
+    jerks.iter().map(|j| j.mean).sum::<f64>() / jerks.len().max(1) as f64
+}
+
+/// One joint's jerk over a motion, units per second³.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Jerk {
+    pub mean: f64,
+    pub peak: f64,
+    /// The frame the peak is at (the last of the four it spans).
+    pub peak_frame: usize,
+}
+
+/// Each joint's jerk (third finite difference of its position); zero for fewer than 4 frames.
+pub fn joint_jerks(positions: &[Vec3], joints: usize, frame_time: f64) -> Vec<Jerk> {
     let frames = positions.len() / joints.max(1);
+    let mut out = vec![Jerk::default(); joints];
     if frames < 4 {
-        return 0.0;
+        return out;
     }
     let at = |t: usize, j: usize| positions[t * joints + j];
-    let mut total = 0.0f64;
+    let scale = frame_time.powi(3);
     for t in 3..frames {
-        for j in 0..joints {
-            let jerk = at(t, j) - 3.0 * at(t - 1, j) + 3.0 * at(t - 2, j) - at(t - 3, j);
-            total += jerk.length() as f64;
+        for (j, jerk) in out.iter_mut().enumerate() {
+            let v = (at(t, j) - 3.0 * at(t - 1, j) + 3.0 * at(t - 2, j) - at(t - 3, j)).length() as f64 / scale;
+            jerk.mean += v / (frames - 3) as f64;
+            if v > jerk.peak {
+                (jerk.peak, jerk.peak_frame) = (v, t);
+            }
         }
     }
-    total / ((frames - 3) * joints) as f64 / frame_time.powi(3)
+    out
 }
 
 /// Length of `v` along the floor.

@@ -170,6 +170,39 @@ pub fn fastest_joint(original: &Motion, result: &Motion) -> Option<(usize, f64)>
     (0..joints).filter(|&j| clip[j] > floor && floor > 0.0).map(|j| (j, sample[j] / clip[j])).max_by(|a, b| a.1.total_cmp(&b.1))
 }
 
+/// One joint of a result against the same joint of its original.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointScores {
+    pub joint: usize,
+    /// Mean world speed over the original's.
+    pub speed_ratio: f64,
+    /// Mean jerk over the original's.
+    pub jitter_ratio: f64,
+    /// The result's largest jerk over the original's largest, and the frame it is at: a ratio
+    /// far above the mean's is a spike (a joint that jumps in one frame).
+    pub peak_ratio: f64,
+    pub peak_frame: usize,
+}
+
+/// Every joint of `result` (same skeleton as `original`) against the original's: where the speed
+/// and the jitter of [`evaluate`] come from.
+pub fn per_joint(original: &Motion, result: &Motion) -> Vec<JointScores> {
+    let joints = original.skeleton.len();
+    let (p, q) = (original.world_positions(), result.world_positions());
+    let speeds = |m: &Motion, x: &[Vec3]| kinematic::joint_speeds(x, joints, m.frame_time);
+    let jerks = |m: &Motion, x: &[Vec3]| kinematic::joint_jerks(x, joints, m.frame_time);
+    let (speed_a, speed_b, jerk_a, jerk_b) = (speeds(original, &p), speeds(result, &q), jerks(original, &p), jerks(result, &q));
+    (0..joints)
+        .map(|j| JointScores {
+            joint: j,
+            speed_ratio: speed_b[j] / speed_a[j],
+            jitter_ratio: jerk_b[j].mean / jerk_a[j].mean,
+            peak_ratio: jerk_b[j].peak / jerk_a[j].peak,
+            peak_frame: jerk_b[j].peak_frame,
+        })
+        .collect()
+}
+
 /// Foot skating of `result` (same skeleton as `original`) on each leg of `original`: its
 /// contacts grouped by leg ([`legs_of`]), and their skating in skeleton heights per second.
 pub fn foot_skating_per_leg(original: &Motion, result: &Motion) -> Vec<(Vec<usize>, f64)> {
