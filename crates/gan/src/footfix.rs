@@ -559,19 +559,14 @@ mod tests {
         for leg in legs_of(&clip.skeleton, &feet) {
             let (ankle, k) = (leg[0], feet.iter().position(|&f| f == leg[0]).unwrap());
             let chain = leg_chain(&clip, ankle).unwrap();
+            let knee = knee_axis(&chain, &world_rot, &world_pos, n);
             for t in (0..clip.frames()).filter(|&t| !contacts[t * feet.len() + k]) {
                 let pose = Pose { rotations: &world_rot[t * n..(t + 1) * n], positions: &world_pos[t * n..(t + 1) * n] };
                 let mut low = pose.positions[ankle];
                 low[up] = ground.floors[k] + 0.5 * PLANT_TOLERANCE * height;
                 let local = match chain.len() > 3 {
                     true => longer_leg_ik(&clip, &chain, pose, low, world_rot[t * n + ankle]),
-                    false => two_bone_leg_ik(
-                        &clip,
-                        &chain,
-                        pose,
-                        (low, world_rot[t * n + ankle]),
-                        knee_axis(&chain, &world_rot, &world_pos, n),
-                    ),
+                    false => two_bone_leg_ik(&clip, &chain, pose, (low, world_rot[t * n + ankle]), knee),
                 };
                 for (&j, q) in chain.iter().zip(local) {
                     skimming.rotations[t * n + j] = q;

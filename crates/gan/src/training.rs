@@ -45,6 +45,11 @@ impl Training {
         &self.prepared
     }
 
+    /// The config of the training under way (its seed moves on with each retrain).
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
     /// The trainer of the training under way (level lengths, amplitudes, progress).
     pub fn trainer(&self) -> &Trainer {
         &self.trainer

@@ -14,7 +14,6 @@ fn config(preset: &str) -> Result<Config, String> {
 
 pub struct TrainingRun {
     training: Training,
-    config: Config,
     /// The clip at its own rate: locked ranges are copied from it.
     clip: Motion,
     last_losses: gan::Losses,
@@ -30,8 +29,8 @@ impl TrainingRun {
         }
         let prepared = gan::Prepared::new(motion, FeatureOptions { feet, ..FeatureOptions::default() })?;
         prepared.check_training(&config, compute.limit)?;
-        let training = Training::new(prepared, config.clone(), &compute.device).map_err(|e| e.to_string())?;
-        Ok(TrainingRun { training, config, clip: motion.clone(), last_losses: gan::Losses::default() })
+        let training = Training::new(prepared, config, &compute.device).map_err(|e| e.to_string())?;
+        Ok(TrainingRun { training, clip: motion.clone(), last_losses: gan::Losses::default() })
     }
 
     /// One iteration: the smallest unit of work the trainer has.
@@ -64,7 +63,7 @@ impl TrainingRun {
     /// The same training on another device: trained levels carry over, the current one restarts.
     /// Refused with a sentence where the clip cannot fit that device.
     pub fn continue_on(self, compute: &Compute) -> Result<TrainingRun, String> {
-        self.training.prepared().check_training(&self.config, compute.limit)?;
+        self.training.prepared().check_training(self.training.config(), compute.limit)?;
         Ok(TrainingRun { training: self.training.continue_on(&compute.device), ..self })
     }
 
