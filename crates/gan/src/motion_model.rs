@@ -265,6 +265,9 @@ impl Model {
             let contacts = held_contacts(&out, &layout.feet, &labels, &ground, self.options.contact_speed);
             fix_foot_skate(&mut out, &layout.feet, &contacts, &ground);
         }
+        if !(out.rotations.iter().all(|q| q.is_finite()) && out.translations.iter().all(|p| p.is_finite())) {
+            return Err(format!("seed {}'s motion has non-finite values: try another seed", options.seed));
+        }
         Ok(out)
     }
 

@@ -53,9 +53,17 @@ pub fn follow_supporting_feet(motion: &mut Motion, feet: &[usize], floors: &[f32
         }
         let steps: Vec<Vec3> = lowest.iter().map(|&(_, k)| (at(t, k) - at(t - 1, k)) * flat).collect();
         let least = steps.iter().map(|s| s.length()).fold(f32::INFINITY, f32::min);
+        let scores: Vec<f32> = lowest
+            .iter()
+            .zip(&steps)
+            .map(|(&(lift, _), step)| -(lift - floor) / SOFTNESS - (step.length() - least) / slip_softness)
+            .collect();
+        // Weighed against the best score: where the lowest foot is not the stillest, every
+        // weight alone can underflow to 0, and 0 / 0 made the root NaN from there on.
+        let best = scores.iter().copied().fold(f32::NEG_INFINITY, f32::max);
         let (mut weight, mut slip) = (0.0f32, Vec3::ZERO);
-        for (&(lift, _), &step) in lowest.iter().zip(&steps) {
-            let w = (-(lift - floor) / SOFTNESS - (step.length() - least) / slip_softness).exp();
+        for (&score, &step) in scores.iter().zip(&steps) {
+            let w = (score - best).exp();
             weight += w;
             slip += w * step;
         }
@@ -130,6 +138,39 @@ mod tests {
         let [captured, glided, after] = [&walk, &glide, &fixed].map(|m| support_slip(m, &feet, &floors));
         eprintln!("supporting-foot slip per frame in heights: captured {captured:.4}, glided {glided:.4}, fixed {after:.4}");
         assert!(after < 0.1 * glided && after < 2.0 * captured, "the root still glides: {after} vs {glided}");
+    }
+
+    #[test]
+    fn a_foot_sliding_on_its_floor_beside_a_still_raised_one_moves_the_root_finitely() {
+        let Some((walk, feet, _)) = walk() else { return };
+        let (up, n, h) = (walk.up_axis(), walk.skeleton.len(), walk.skeleton.height());
+        let first =
+            Motion { rotations: walk.rotations[..n].to_vec(), translations: walk.translations[..n].to_vec(), ..walk.clone() };
+        let rest = first.world_positions();
+        let legs = legs_of(&walk.skeleton, &feet);
+        let lowest = |leg: &[usize]| leg.iter().copied().min_by(|&a, &b| rest[a][up].total_cmp(&rest[b][up])).unwrap();
+        let (sliding, raised) = (&legs[0], &legs[1]);
+        // One leg stands on its floor; the other's floor is a height below it, so it counts as
+        // raised. The whole body spins about the raised foot, half a radian a frame: the standing
+        // foot slides, the raised one stays. Each leg's weight alone is below f32's smallest number.
+        let floors: Vec<f32> = feet.iter().map(|&f| rest[f][up] - if raised.contains(&f) { h } else { 0.0 }).collect();
+        let centre = rest[lowest(raised)];
+        let axis = Vec3::from(std::array::from_fn(|a| if a == up { 1.0 } else { 0.0 }));
+        let mut spinning = first.clone();
+        spinning.rotations.clear();
+        spinning.translations.clear();
+        for t in 0..60 {
+            let turn = glam::Quat::from_axis_angle(axis, 0.5 * t as f32);
+            let mut translations = first.translations.clone();
+            translations[0] = centre + turn * (first.translations[0] - centre);
+            spinning.rotations.push(turn * first.rotations[0]);
+            spinning.rotations.extend_from_slice(&first.rotations[1..]);
+            spinning.translations.extend(translations);
+        }
+        let slide = spinning.world_positions()[n + lowest(sliding)] - rest[lowest(sliding)];
+        assert!(slide.length() > 0.05 * h, "the standing foot slides only {} heights a frame", slide.length() / h);
+        follow_supporting_feet(&mut spinning, &feet, &floors, up);
+        assert!(spinning.translations.iter().all(|v| v.is_finite()), "the root went NaN");
     }
 
     #[test]

@@ -22,7 +22,8 @@ pub fn two_bone(root: Vec3, target: Vec3, [a, b]: [f32; 2], pole: Vec3) -> TwoBo
     let u = to.try_normalize().unwrap_or(Vec3::NEG_Y);
     // A hair short of straight and of folded: the middle joint stays on the pole's side.
     let slack = 1e-6 * (a + b);
-    let d = to.length().clamp((a - b).abs() + slack, a + b - slack);
+    // max/min, not clamp: a NaN input gives a NaN pose for the caller to catch, not a panic.
+    let d = to.length().max((a - b).abs() + slack).min(a + b - slack);
     let x = (a * a - b * b + d * d) / (2.0 * d);
     let r = (a * a - x * x).max(0.0).sqrt();
     let v = (pole - u * pole.dot(u)).try_normalize().unwrap_or_else(|| u.any_orthonormal_vector());
@@ -86,6 +87,8 @@ mod tests {
         // Out of reach: the chain points straight at the target.
         let end = two_bone(root, root + Vec3::X * 100.0, [30.0, 25.0], Vec3::Z).end;
         assert!((end - root).normalize().distance(Vec3::X) < 1e-5);
+        // A NaN bone (a diverged sample) gives a NaN pose for the caller to refuse, not a panic.
+        assert!(two_bone(root, target, [f32::NAN, 25.0], Vec3::Z).mid.is_nan());
     }
 
     #[test]
