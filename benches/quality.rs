@@ -12,6 +12,13 @@
 //! Clips: the shared walk, dance, hop, jump and long (`cmu_01_01`), or the synthetic quadruped
 //! and hexapod under `www/`.
 //!
+//! `engine=files results=DIR` scores another tool's output on the same ruler (GANimator's, from
+//! `../shared/ganimator/`): `DIR/CLIP/RUN/` per trained model, holding `long-*.bvh` (2× samples as
+//! shipped), `raw-*.bvh` (2× before post-processing), `short-*.bvh` (0.5×), `floor.bvh` (its
+//! reconstruction of the clip) and `train_cpu_s` (a number), each optional; `DIR/CLIP/original.bvh`,
+//! when there, replaces the shared clip (the same motion with joints renamed for the tool).
+//! Results on part of the skeleton or at another scale are scored on the shared joints.
+//!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
 //! [engine=gan|match] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
@@ -23,10 +30,10 @@ mod common;
 
 use burn::prelude::Device;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, Scaling, Training};
-use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity};
+use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -82,7 +89,26 @@ struct Scores {
     drift: f64,
 }
 
+impl Scores {
+    const MISSING: Scores = Scores {
+        coverage: f64::NAN,
+        global: f64::NAN,
+        local: f64::NAN,
+        order: f64::NAN,
+        ends: f64::NAN,
+        skate: f64::NAN,
+        skate_h_s: f64::NAN,
+        jitter: f64::NAN,
+        speed: f64::NAN,
+        fastest_joint: f64::NAN,
+        drift: f64::NAN,
+    };
+}
+
 fn summary(original: &Motion, results: &[Motion]) -> Scores {
+    if results.is_empty() {
+        return Scores::MISSING;
+    }
     let reference = evaluate(original, original);
     let n = results.len() as f64;
     let mut s = Scores::default();
@@ -109,12 +135,54 @@ fn ratio(a: f64, b: f64) -> f64 {
     if b > 1e-9 { a / b } else { f64::NAN }
 }
 
-/// What makes the samples: the GAN trained with a config, or training-free motion matching
-/// (GenMM-style; its "reconstruction" is the clip itself, so its floor is 0).
-#[derive(Clone, Copy, PartialEq)]
+/// What makes the samples: the GAN trained with a config, training-free motion matching
+/// (GenMM-style; its "reconstruction" is the clip itself, so its floor is 0), or another tool
+/// whose output files are under a directory.
 enum Engine {
     Gan,
     Matching,
+    Files(PathBuf),
+}
+
+fn read_clip(path: &Path) -> Motion {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let bvh = motif_bvh::read(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    Motion::from_bvh(&bvh).without_reference_pose()
+}
+
+/// The `.bvh` files in `dir` whose names start with `prefix`, in name order.
+fn files(dir: &Path, prefix: &str) -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "bvh") && p.file_name().unwrap().to_string_lossy().starts_with(prefix))
+        .collect();
+    paths.sort();
+    paths
+}
+
+/// One model's output files (see the module's docs), each scored on the joints it shares with
+/// `original`.
+fn run_files(original: &Motion, dir: &Path) -> Run {
+    let score = |paths: Vec<PathBuf>| -> (Scores, Vec<Motion>) {
+        let mut pairs = paths
+            .iter()
+            .map(|path| on_shared_joints(original, &read_clip(path)).unwrap_or_else(|e| panic!("{}: {e}", path.display())));
+        let Some((shared_original, first, _)) = pairs.next() else { return (Scores::MISSING, vec![]) };
+        let results: Vec<Motion> = std::iter::once(first).chain(pairs.map(|(_, result, _)| result)).collect();
+        (summary(&shared_original, &results), results)
+    };
+    let (long, samples) = score(files(dir, "long-"));
+    let train_cpu_s = std::fs::read_to_string(dir.join("train_cpu_s")).map_or(f64::NAN, |t| t.trim().parse().unwrap());
+    Run {
+        train_cpu_s,
+        floor: score(files(dir, "floor")).0,
+        long,
+        long_raw: score(files(dir, "raw-")).0,
+        short: score(files(dir, "short-")).0,
+        inter: inter_sample_diversity(&samples).unwrap_or(f64::NAN),
+        notes: vec![],
+    }
 }
 
 fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
@@ -190,6 +258,14 @@ fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
     }
 }
 
+/// The model directories under a clip's directory, in name order.
+fn model_dirs(dir: &Path) -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> =
+        std::fs::read_dir(dir).map_or(vec![], |d| d.map(|e| e.unwrap().path()).filter(|p| p.is_dir()).collect());
+    dirs.sort();
+    dirs
+}
+
 fn configure(config: &mut Config, key: &str, value: &str) {
     let number = |v: &str| v.parse::<f64>().unwrap_or_else(|_| panic!("{key}={v}: not a number"));
     match key {
@@ -236,7 +312,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut clips, mut seeds, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 2usize);
     let mut setup = Setup { samples: 4, post: (true, true), ..Setup::default() };
-    let mut engine = Engine::Gan;
+    let (mut engine, mut results_dir) = ("gan", None);
     let mut config = Config::preset(Preset::Balanced);
     for arg in &args {
         let (key, value) = arg.split_once('=').unwrap_or_else(|| panic!("{arg}: expected key=value"));
@@ -256,24 +332,35 @@ fn main() {
                     _ => panic!("post=both|drift|fix|none"),
                 }
             }
-            "engine" => {
-                engine = match value {
-                    "gan" => Engine::Gan,
-                    "match" => Engine::Matching,
-                    _ => panic!("engine=gan|match"),
-                }
-            }
+            "engine" => engine = value,
+            "results" => results_dir = Some(PathBuf::from(value)),
             _ => configure(&mut config, key, value),
         }
     }
-    match engine {
+    let engine = match engine {
+        "gan" => Engine::Gan,
+        "match" => Engine::Matching,
+        "files" => Engine::Files(results_dir.expect("engine=files needs results=DIR")),
+        _ => panic!("engine=gan|match|files"),
+    };
+    match &engine {
         Engine::Gan => println!("config: {config:?}"),
         Engine::Matching => println!("engine: motion matching"),
+        Engine::Files(dir) => println!("engine: the files under {}", dir.display()),
     }
     let mut loaded = vec![];
     for name in &clips {
-        let Some(text) = clip_text(name) else { continue };
-        let motion = Motion::from_bvh(&motif_bvh::read(&text).expect("shared clip parses")).without_reference_pose();
+        let renamed = match &engine {
+            Engine::Files(dir) => Some(dir.join(name).join("original.bvh")).filter(|p| p.exists()),
+            _ => None,
+        };
+        let motion = match renamed {
+            Some(path) => read_clip(&path),
+            None => {
+                let Some(text) = clip_text(name) else { continue };
+                Motion::from_bvh(&motif_bvh::read(&text).expect("shared clip parses")).without_reference_pose()
+            }
+        };
         loaded.push((name.to_string(), motion));
     }
     type Column = (&'static str, fn(&Run) -> f64);
@@ -302,7 +389,14 @@ fn main() {
         ("0.5× order kept", |r| r.short.order),
         ("0.5× speed", |r| r.short.speed),
     ];
-    let work: Vec<(usize, u64)> = (0..loaded.len()).flat_map(|c| (0..seeds).map(move |s| (c, s))).collect();
+    // Files: one run per model directory, whatever `seeds` says.
+    let runs_of = |clip: usize| -> Vec<u64> {
+        match &engine {
+            Engine::Files(dir) => (0..model_dirs(&dir.join(&loaded[clip].0)).len() as u64).collect(),
+            _ => (0..seeds).collect(),
+        }
+    };
+    let work: Vec<(usize, u64)> = (0..loaded.len()).flat_map(|c| runs_of(c).into_iter().map(move |s| (c, s))).collect();
     let next = AtomicUsize::new(0);
     let results = Mutex::new(vec![]);
     std::thread::scope(|scope| {
@@ -310,9 +404,10 @@ fn main() {
             scope.spawn(|| {
                 while let Some(&(clip, seed)) = work.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let (name, motion) = &loaded[clip];
-                    let r = match engine {
+                    let r = match &engine {
                         Engine::Gan => run(motion, name, Config { seed, ..config.clone() }, &setup),
                         Engine::Matching => run_matching(motion, seed, setup.samples),
+                        Engine::Files(dir) => run_files(motion, &model_dirs(&dir.join(name))[seed as usize]),
                     };
                     let cells: Vec<String> = columns.iter().map(|(label, f)| format!("{label} {:.2}", f(&r))).collect();
                     println!("{name} seed {seed}: {}", cells.join(", "));

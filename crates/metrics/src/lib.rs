@@ -232,18 +232,33 @@ pub struct SharedJoints {
     pub scale: f32,
 }
 
+impl SharedJoints {
+    fn all(motion: &Motion) -> SharedJoints {
+        let used = motion.skeleton.joints.iter().map(|j| j.name.clone()).collect();
+        SharedJoints { used, missing: vec![], extra: vec![], scale: 1.0 }
+    }
+}
+
 /// Scores `result` against `original` on the joints they share by name, so the output of a tool
-/// that drops or adds joints, or works at another scale, can be put beside Motif's. Both are
-/// restricted to the shared joints (world poses kept) and the result is scaled to the original's
-/// total bone length. Same skeleton: the same as [`evaluate`].
+/// that drops or adds joints, or works at another scale, can be put beside Motif's
+/// ([`on_shared_joints`]). Same skeleton: the same as [`evaluate`].
 pub fn evaluate_shared(original: &Motion, result: &Motion) -> Result<(Metrics, SharedJoints), String> {
-    let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
-    let (ours, theirs) = (names(original), names(result));
+    if original.skeleton == result.skeleton {
+        return Ok((evaluate(original, result), SharedJoints::all(original)));
+    }
+    let (a, b, shared) = on_shared_joints(original, result)?;
+    Ok((evaluate(&a, &b), shared))
+}
+
+/// `original` and `result` both restricted to the joints they share by name (world poses kept),
+/// the result scaled to the original's total bone length: two motions any metric can compare.
+pub fn on_shared_joints(original: &Motion, result: &Motion) -> Result<(Motion, Motion, SharedJoints), String> {
     // Same names on another scale (GANimator's walk output) still needs the rescale below.
     if original.skeleton == result.skeleton {
-        let shared = SharedJoints { used: ours, missing: vec![], extra: vec![], scale: 1.0 };
-        return Ok((evaluate(original, result), shared));
+        return Ok((original.clone(), result.clone(), SharedJoints::all(original)));
     }
+    let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
+    let (ours, theirs) = (names(original), names(result));
     let used: Vec<String> = ours.iter().filter(|n| theirs.contains(n)).cloned().collect();
     let missing = ours.iter().filter(|n| !used.contains(n)).cloned().collect();
     let extra = theirs.iter().filter(|n| !used.contains(n)).cloned().collect();
@@ -255,8 +270,8 @@ pub fn evaluate_shared(original: &Motion, result: &Motion) -> Result<(Metrics, S
     let b = result.restricted_to(&keep).map_err(|e| format!("result: {e}"))?;
     let size = b.bone_length_sum();
     let scale = if size > 0.0 { a.bone_length_sum() / size } else { 1.0 };
-    let metrics = evaluate(&a, &b.scaled(scale));
-    Ok((metrics, SharedJoints { used, missing, extra, scale }))
+    let b = b.scaled(scale);
+    Ok((a, b, SharedJoints { used, missing, extra, scale }))
 }
 
 /// Inter-sample diversity (after SinMDM): the mean, over ordered pairs of samples from one model,
