@@ -364,10 +364,11 @@ fn main() {
         loaded.push((name.to_string(), motion));
     }
     type Column = (&'static str, fn(&Run) -> f64);
-    let columns: [Column; 23] = [
+    let columns: [Column; 24] = [
         ("training CPU s", |r| r.train_cpu_s),
         ("floor global div.", |r| r.floor.global),
         ("floor local div.", |r| r.floor.local),
+        ("floor jitter ×orig", |r| r.floor.jitter),
         ("2× coverage %", |r| r.long.coverage * 100.0),
         ("2× global div.", |r| r.long.global),
         ("2× local div.", |r| r.long.local),

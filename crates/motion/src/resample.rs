@@ -1,7 +1,8 @@
-//! Changing a clip's frame rate or its number of frames by Catmull-Rom splines through the frames
-//! (rotations as sign-aligned quaternions, renormalised): smooth in velocity, so upsampling a
-//! 30 fps result to a 120 fps clip adds no jerk at the original frames (a straight-line blend
-//! would, at every one of them).
+//! Changing a clip's frame rate or its number of frames by natural cubic splines through the
+//! frames (rotations as sign-aligned quaternions, renormalised): smooth in acceleration, so
+//! upsampling a 30 fps result to a 120 fps clip adds no jerk at the original frames. Catmull-Rom,
+//! smooth in velocity only, made the jump's jitter 1.7× the clip's on a round trip through 30 fps;
+//! this spline 0.9× (`motif convert --fps 30`, then back, then `motif eval`).
 
 use super::Motion;
 use glam::{Quat, Vec4};
@@ -66,51 +67,78 @@ impl Motion {
     /// (the length-changing methods build on this). Whole indices give the frames unchanged.
     pub fn sample(&self, times: &[f64], frame_time: f64) -> Motion {
         let n = self.skeleton.len();
-        let last = self.frames().saturating_sub(1);
+        let frames = self.frames();
+        let last = frames.saturating_sub(1);
+        // Per joint, 7 curves: the quaternion's components (each frame on the previous one's
+        // side, so the curve never swings the long way round) and the translation's.
+        let curves: Vec<[Spline; 7]> = (0..n)
+            .map(|j| {
+                let mut quats: Vec<Vec4> = (0..frames).map(|t| Vec4::from(self.rotations[t * n + j])).collect();
+                for t in 1..frames {
+                    if quats[t].dot(quats[t - 1]) < 0.0 {
+                        quats[t] = -quats[t];
+                    }
+                }
+                std::array::from_fn(|k| match k {
+                    0..4 => Spline::through(quats.iter().map(|q| q[k]).collect()),
+                    _ => Spline::through((0..frames).map(|t| self.translations[t * n + j][k - 4]).collect()),
+                })
+            })
+            .collect();
         let mut rotations = Vec::with_capacity(times.len() * n);
         let mut translations = Vec::with_capacity(times.len() * n);
         for &time in times {
-            let below = (time.floor().max(0.0) as usize).min(last);
-            let above = (below + 1).min(last);
-            let t = (time - below as f64) as f32;
-            if t == 0.0 || below == above {
-                rotations.extend_from_slice(self.frame_rotations(below));
-                translations.extend_from_slice(self.frame_translations(below));
+            let whole = (time.floor().max(0.0) as usize).min(last);
+            if time == whole as f64 || frames < 2 {
+                rotations.extend_from_slice(self.frame_rotations(whole));
+                translations.extend_from_slice(self.frame_translations(whole));
                 continue;
             }
-            // Past either end the neighbour is extrapolated along the last step, which keeps
-            // straight lines straight there too.
-            let (before, after) = (below.checked_sub(1), (above < last).then_some(above + 1));
-            let (r1, r2) = (self.frame_rotations(below), self.frame_rotations(above));
-            let (p1, p2) = (self.frame_translations(below), self.frame_translations(above));
-            for j in 0..n {
-                let q1 = Vec4::from(r1[j]);
-                let align = |q: Quat| if Vec4::from(q).dot(q1) < 0.0 { -Vec4::from(q) } else { Vec4::from(q) };
-                let q2 = align(r2[j]);
-                let q0 = before.map_or(q1 * 2.0 - q2, |f| align(self.frame_rotations(f)[j]));
-                let q3 = after.map_or(q2 * 2.0 - q1, |f| align(self.frame_rotations(f)[j]));
-                rotations.push(Quat::from_vec4(catmull_rom([q0, q1, q2, q3], t)).normalize());
-                let p0 = before.map_or(p1[j] * 2.0 - p2[j], |f| self.frame_translations(f)[j]);
-                let p3 = after.map_or(p2[j] * 2.0 - p1[j], |f| self.frame_translations(f)[j]);
-                translations.push(catmull_rom([p0, p1[j], p2[j], p3], t));
+            let time = time.clamp(0.0, last as f64);
+            for c in &curves {
+                let at = |k: usize| c[k].at(time);
+                rotations.push(Quat::from_vec4(Vec4::new(at(0), at(1), at(2), at(3))).normalize());
+                translations.push(glam::Vec3::new(at(4), at(5), at(6)));
             }
         }
         Motion { skeleton: self.skeleton.clone(), frame_time, rotations, translations }
     }
 }
 
-/// The uniform Catmull-Rom spline through `p[1]` (t = 0) and `p[2]` (t = 1), with `p[0]` and `p[3]`
-/// setting the tangents. It passes through every frame and reproduces straight lines exactly.
-fn catmull_rom<T>(p: [T; 4], t: f32) -> T
-where
-    T: Copy + std::ops::Add<Output = T> + std::ops::Sub<Output = T> + std::ops::Mul<f32, Output = T>,
-{
-    let (t2, t3) = (t * t, t * t * t);
-    let a = p[1] * 2.0;
-    let b = (p[2] - p[0]) * t;
-    let c = (p[0] * 2.0 - p[1] * 5.0 + p[2] * 4.0 - p[3]) * t2;
-    let d = (p[1] * 3.0 - p[0] - p[2] * 3.0 + p[3]) * t3;
-    (a + b + c + d) * 0.5
+/// The natural cubic spline through values at whole times 0, 1, …: C2, so its acceleration has
+/// no steps at the knots, and straight lines stay straight.
+struct Spline {
+    values: Vec<f32>,
+    /// The second derivative at each knot (0 at both ends).
+    curvature: Vec<f32>,
+}
+
+impl Spline {
+    fn through(values: Vec<f32>) -> Spline {
+        let n = values.len();
+        let mut curvature = vec![0.0; n];
+        if n >= 3 {
+            // m[i-1] + 4 m[i] + m[i+1] = 6 (y[i+1] - 2 y[i] + y[i-1]), solved by the Thomas algorithm.
+            let (mut upper, mut rhs) = (vec![0.0f32; n], vec![0.0f32; n]);
+            for i in 1..n - 1 {
+                let pivot = 4.0 - upper[i - 1];
+                upper[i] = 1.0 / pivot;
+                rhs[i] = (6.0 * (values[i + 1] - 2.0 * values[i] + values[i - 1]) - rhs[i - 1]) / pivot;
+            }
+            for i in (1..n - 1).rev() {
+                curvature[i] = rhs[i] - upper[i] * curvature[i + 1];
+            }
+        }
+        Spline { values, curvature }
+    }
+
+    /// The value at `time`, within `0..=len-1` (at least two values).
+    fn at(&self, time: f64) -> f32 {
+        let i = (time.floor() as usize).min(self.values.len() - 2);
+        let (u, m, y) = ((time - i as f64) as f32, &self.curvature, &self.values);
+        let v = 1.0 - u;
+        v * y[i] + u * y[i + 1] + ((v * v * v - v) * m[i] + (u * u * u - u) * m[i + 1]) / 6.0
+    }
 }
 
 #[cfg(test)]
@@ -173,6 +201,23 @@ mod tests {
         let huge = Motion { frame_time: 1e300, ..spin(2, 1.0) };
         assert_eq!(huge.frames_at_fps(30.0), usize::MAX);
         assert!(huge.check_fps(30.0).is_err());
+    }
+
+    #[test]
+    fn upsampling_a_swing_adds_no_jerk_at_its_frames() {
+        // A root swinging at 1.5 Hz, captured at 30 fps and upsampled to 120 fps: the jerk of
+        // the curve through the frames should be that of the swing. Catmull-Rom's acceleration
+        // steps at every frame and measured 2.0× it.
+        let swing = |t: f64| (3.0 * std::f64::consts::PI * t).sin() as f32;
+        let coarse =
+            Motion { translations: (0..31).map(|f| Vec3::new(swing(f as f64 / 30.0), 0.0, 0.0)).collect(), ..spin(31, 30.0) };
+        let fine = coarse.resample_fps(120.0);
+        let x: Vec<f64> = fine.translations.iter().map(|p| p.x as f64).collect();
+        let jerk =
+            |x: &[f64]| x.windows(4).map(|w| (w[3] - 3.0 * w[2] + 3.0 * w[1] - w[0]).abs()).sum::<f64>() / (x.len() - 3) as f64;
+        let truth: Vec<f64> = (0..x.len()).map(|f| swing(f as f64 / 120.0) as f64).collect();
+        let ratio = jerk(&x[12..x.len() - 12]) / jerk(&truth[12..truth.len() - 12]);
+        assert!(ratio < 1.2, "jerk {ratio:.2}× the swing's");
     }
 
     #[test]
