@@ -49,9 +49,10 @@ function startEngine() {
   return worker;
 }
 
-// The optimised site names its service worker (www/sw.js) in index.html; it is registered once
-// the engine has loaded, so that the copies it keeps for offline use do not compete with the
-// first load's downloads. The development and test page names none (scripts/dev-page.sh).
+// index.html names its service worker (www/sw.js); it is registered once the engine has loaded,
+// so that keeping the build for offline use neither competes with the first load's downloads nor
+// repeats them: every file is then in the HTTP cache, where the worker takes it from. The
+// development page names none (scripts/dev-page.sh).
 function keepOffline(engine) {
   const sw = document.querySelector('meta[name="motif-service-worker"]');
   // A page it serves already has it: the browser checks for a new build on each visit itself.

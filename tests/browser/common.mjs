@@ -2,7 +2,8 @@
 // servers, artifacts, and Motif's own reader for downloaded files.
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, unlinkSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, unlinkSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { startServers } from './server.mjs';
@@ -24,25 +25,50 @@ if (!haveShared && (required(process.env.CI) || required(process.env.MOTIF_REQUI
 /** Training specs allow this long for the tiny test preset on SwiftShader or wasm CPU. */
 export const TRAIN_TIMEOUT = 240_000;
 
-export async function servers() {
-  return startServers({ dist: join(ROOT, 'dist'), bvh: SHARED_BVH });
+/** The test servers (server.mjs) on a build: dist/ unless told. */
+export async function servers({ dist = join(ROOT, 'dist') } = {}) {
+  return startServers({ dist, bvh: SHARED_BVH });
 }
 
-/** Chromium with (`webgpu: true`, SwiftShader's adapter) or without WebGPU (the CPU path). */
-export async function launch({ webgpu }) {
+function chromiumOptions({ webgpu }) {
   const args = [
     '--headless=new', '--no-sandbox', '--disable-background-networking', '--disable-component-update',
     '--disable-sync', '--no-first-run',
   ];
-  // playwright gives every launch a fresh temporary profile (the --user-data-dir of toolchain.md).
   if (webgpu) args.push('--enable-unsafe-webgpu');
-  return chromium.launch({ executablePath: '/usr/bin/chromium', args, headless: true });
+  return { executablePath: '/usr/bin/chromium', args, headless: true };
 }
 
-/** A page that records long tasks and console errors from the very start; `init` runs in it
- * before any of the page's own scripts, and `watch(page)` here before it loads. */
-export async function openPage(browser, url, { init, watch } = {}) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
+const CONTEXT = { viewport: { width: 1280, height: 720 }, acceptDownloads: true };
+
+/** Chromium with (`webgpu: true`, SwiftShader's adapter) or without WebGPU (the CPU path). */
+export async function launch({ webgpu }) {
+  // playwright gives every launch a fresh temporary profile (the --user-data-dir of toolchain.md),
+  // and each of its contexts is a private window's: its HTTP cache is in memory and keeps no file
+  // over a few MB.
+  return chromium.launch(chromiumOptions({ webgpu }));
+}
+
+/** Chromium as a visitor runs it: a fresh profile on disk, with its disk HTTP cache. Returns its
+ * one context and `close()`, which closes it and deletes the profile. */
+export async function launchWithProfile({ webgpu }) {
+  const profile = mkdtempSync(join(tmpdir(), 'motif-profile-'));
+  const context = await chromium.launchPersistentContext(profile, { ...chromiumOptions({ webgpu }), ...CONTEXT });
+  const close = async () => {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  };
+  return { context, close };
+}
+
+/** A page in a new context of `browser` (see `loadPage`). */
+export async function openPage(browser, url, options) {
+  return loadPage(await browser.newContext(CONTEXT), url, options);
+}
+
+/** A page of `context` that records long tasks and console errors from the very start; `init`
+ * runs in it before any of the page's own scripts, and `watch(page)` here before it loads. */
+export async function loadPage(context, url, { init, watch } = {}) {
   const page = await context.newPage();
   page.errors = [];
   page.on('pageerror', (e) => page.errors.push(String(e)));

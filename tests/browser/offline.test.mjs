@@ -1,39 +1,138 @@
-// The optimised site opens offline after its first load: its service worker (www/sw.js) keeps the
-// build's files and serves them when no server answers. Only the optimised site has one, so this
-// runs where dist/ is scripts/site.sh's build; after scripts/test-browser.sh build (the test page,
-// without a service worker) it is skipped.
+// The builds of index.html open offline after their first load: their service worker (www/sw.js)
+// keeps the build's files and serves them when no server answers. These specs run on
+// dist-offline/ (scripts/test-browser.sh build: the test page with its service worker), and on
+// dist/ too where that is scripts/site.sh's optimised site.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync } from 'node:fs';
-import { join } from 'node:path';
-import { ROOT, launch, openPage, servers } from './common.mjs';
+import { execFileSync } from 'node:child_process';
+import { appendFileSync, copyFileSync, cpSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, relative } from 'node:path';
+import { ROOT, launchWithProfile, loadPage, servers } from './common.mjs';
 import { SUB_PATH } from './server.mjs';
 
-const SITE = existsSync(join(ROOT, 'dist', 'sw.js'));
-const skip = SITE ? false : 'dist/ is the test build, which has no service worker (scripts/site.sh builds the optimised site)';
+const TEST_BUILD = join(ROOT, 'dist-offline');
+const SITE = join(ROOT, 'dist');
+const builds = [TEST_BUILD, ...(existsSync(join(SITE, 'sw.js')) ? [SITE] : [])];
 
-test('after its first load from a sub-path, the optimised site opens with no server, on the demo clip', { skip }, async () => {
-  const srv = await servers();
-  const browser = await launch({ webgpu: false });
+function requireBuild(dir) {
+  if (!existsSync(join(dir, 'sw.js'))) throw new Error(`${dir} holds no build with a service worker: run scripts/test-browser.sh build`);
+}
+
+/** The requests a first visit of `dir` from SUB_PATH should make: each file of the build once
+ * (index.html as the directory). */
+function oncePerFile(dir) {
+  return new Map(readdirSync(dir).map((name) => [SUB_PATH + (name === 'index.html' ? '' : name), 1]));
+}
+
+/** Resolves once the page's registration has an active worker and no installing one. */
+const settled = (page) => page.evaluate(async () => {
+  const registration = await navigator.serviceWorker.ready;
+  while (registration.installing) await new Promise((ok) => { setTimeout(ok, 50); });
+  return registration.scope;
+});
+
+for (const dir of builds) {
+  test(`${relative(ROOT, dir)}/: a first visit from a sub-path downloads each file once, and the app then opens with no server, on the demo clip`, { timeout: 180_000 }, async () => {
+    requireBuild(dir);
+    const srv = await servers({ dist: dir });
+    // A profile on disk: a private window's HTTP cache (in memory) keeps no file as large as the
+    // engine's wasm, which its service worker then downloads again.
+    const browser = await launchWithProfile({ webgpu: false });
+    try {
+      const page = await loadPage(browser.context, srv.app + SUB_PATH);
+      // Registered once the engine has loaded, it is active once it has kept every file.
+      assert.equal(new URL(await settled(page)).pathname, SUB_PATH);
+      assert.deepEqual(new Map([...srv.requests].sort()), new Map([...oncePerFile(dir)].sort()));
+      await srv.close();
+      await page.context().setOffline(true);
+      await page.reload();
+      await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
+      await page.waitForFunction(() => document.querySelector('#source').textContent.includes('demo.bvh'));
+      await page.waitForFunction(() => document.querySelector('#readout').dataset.frame !== undefined);
+      const playing = await page.$eval('#readout', (r) => r.dataset.playing);
+      await page.keyboard.press(' ');
+      await page.waitForFunction((was) => document.querySelector('#readout').dataset.playing !== was, playing);
+      // The engine's bundle came from the cache too.
+      await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
+      assert.deepEqual(page.errors, []);
+    } finally {
+      await browser.close();
+      await srv.close();
+    }
+  });
+}
+
+/** Two deploys made from the test build: each a copy whose page and engine glue carry its mark
+ * (`label`), with its service worker filled in again by scripts/offline.mjs, as trunk does. */
+function deploys(labels) {
+  const root = mkdtempSync(join(tmpdir(), 'motif-deploys-'));
+  const made = labels.map((label) => {
+    const dir = join(root, label);
+    cpSync(TEST_BUILD, dir, { recursive: true });
+    const page = join(dir, 'index.html');
+    writeFileSync(page, readFileSync(page, 'utf8').replace('<head>', `<head><meta name="motif-test-build" content="${label}">`));
+    appendFileSync(join(dir, 'motif-worker.js'), `\nself.motifTestBuild = '${label}';\n`);
+    copyFileSync(join(ROOT, 'www', 'sw.js'), join(dir, 'sw.js'));
+    execFileSync('node', [join(ROOT, 'scripts', 'offline.mjs')], { env: { ...process.env, TRUNK_STAGING_DIR: dir } });
+    const id = readFileSync(join(dir, 'sw.js'), 'utf8').match(/const BUILD = \{"id":"([0-9a-f]+)"/)[1];
+    return { dir, label, cache: `motif-${id}` };
+  });
+  return { made, remove: () => rmSync(root, { recursive: true }) };
+}
+
+/** Which deploy the page and its engine worker came from, and the caches the origin keeps. */
+async function seen(page) {
+  const engine = page.workers().at(-1);
+  return {
+    page: await page.$eval('meta[name="motif-test-build"]', (m) => m.content),
+    engine: await engine.evaluate(() => self.motifTestBuild),
+    caches: (await page.evaluate(() => caches.keys())).sort(),
+  };
+}
+
+async function visit(page) {
+  await page.reload();
+  await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
+  await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
+}
+
+test('a new deploy: an open page stays on its build while the new one installs; the next visit is all the new build, its old cache dropped', { timeout: 240_000 }, async () => {
+  requireBuild(TEST_BUILD);
+  const { made: [a, b], remove } = deploys(['A', 'B']);
+  const srv = await servers({ dist: a.dir });
+  const browser = await launchWithProfile({ webgpu: false });
   try {
-    const page = await openPage(browser, srv.app + SUB_PATH);
-    // Registered once the engine has loaded, it is active once it has kept every file.
-    const scope = await page.evaluate(async () => (await navigator.serviceWorker.ready).scope);
-    assert.equal(new URL(scope).pathname, SUB_PATH);
-    await srv.close();
-    await page.context().setOffline(true);
-    await page.reload();
-    await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
-    await page.waitForFunction(() => document.querySelector('#source').textContent.includes('demo.bvh'));
-    await page.waitForFunction(() => document.querySelector('#readout').dataset.frame !== undefined);
-    const playing = await page.$eval('#readout', (r) => r.dataset.playing);
-    await page.keyboard.press(' ');
-    await page.waitForFunction((was) => document.querySelector('#readout').dataset.playing !== was, playing);
-    // The engine's bundle came from the cache too.
-    await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
+    const page = await loadPage(browser.context, srv.app + SUB_PATH);
+    await settled(page);
+    await visit(page);
+    assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache] });
+
+    srv.deploy(b.dir);
+    srv.requests.clear();
+    await visit(page);
+    // A visit makes the browser check sw.js when it sees fit (Chromium: once the page's loads are
+    // over, not always within a minute); here at once. B installs, then waits.
+    const registration = await page.evaluate(async () => {
+      const r = await navigator.serviceWorker.getRegistration();
+      await r.update();
+      while (r.installing) await new Promise((ok) => { setTimeout(ok, 50); });
+      return { waiting: r.waiting?.state ?? 'none', glue: await (await fetch('motif-worker.js')).text() };
+    });
+    // This page and its engine are A's, and what they load stays A's.
+    assert.equal(registration.waiting, 'installed');
+    assert.match(registration.glue, /self\.motifTestBuild = 'A'/);
+    assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache, b.cache].sort() });
+    // B's install took the unchanged files from the HTTP cache: only the changed ones were downloaded.
+    srv.requests.delete(`${SUB_PATH}sw.js`);
+    assert.deepEqual(new Map([...srv.requests].sort()), new Map([[SUB_PATH, 1], [`${SUB_PATH}motif-worker.js`, 1]]));
+
+    await visit(page);
+    assert.deepEqual(await seen(page), { page: 'B', engine: 'B', caches: [b.cache] });
     assert.deepEqual(page.errors, []);
   } finally {
     await browser.close();
     await srv.close();
+    remove();
   }
 });

@@ -1,7 +1,8 @@
 // Static file servers for the browser tests, on 127.0.0.1 only.
 //
-// `app` serves dist/ (the trunk build) at its root and again under /motif/ (as a static host serves
-// a site from a sub-path), and, under /bvh/, the shared test clips, same-origin.
+// `app` serves a trunk build (dist/ unless told) at its root and again under /motif/ (as a static
+// host serves a site from a sub-path), and, under /bvh/, the shared test clips, same-origin. It
+// counts the requests for each path, and can switch to another build (a deploy) while it runs.
 // `foreign` serves the same clips from another port without CORS headers, so a ?clip= link to it
 // fails the way a real cross-origin host without CORS does.
 import { createServer } from 'node:http';
@@ -16,10 +17,13 @@ const TYPES = {
   '.bvh': 'text/plain; charset=utf-8',
 };
 
-function handler(roots) {
+// `roots`: [path prefix, () => the directory it serves now], first match first.
+function handler(roots, requests = new Map()) {
   return async (request, response) => {
     const path = decodeURIComponent(new URL(request.url, 'http://x').pathname);
-    for (const [prefix, dir] of roots) {
+    requests.set(path, (requests.get(path) ?? 0) + 1);
+    for (const [prefix, root] of roots) {
+      const dir = root();
       if (!path.startsWith(prefix)) continue;
       let rel = normalize(path.slice(prefix.length)).replace(/^(\.\.(\/|$))+/, '');
       if (rel === '' || rel === '.' || rel.endsWith('/')) rel = join(rel, 'index.html');
@@ -47,14 +51,19 @@ function listen(server) {
   return new Promise((ok) => server.listen(0, '127.0.0.1', () => ok(server.address().port)));
 }
 
-/** Starts both servers; returns their base URLs and a close function. */
+/** Starts both servers; returns their base URLs, `requests` (how many the app server had for each
+ * path), `deploy(dir)`, which makes it serve the build in `dir` from then on, and a close function. */
 export async function startServers({ dist, bvh }) {
-  const app = createServer(handler([['/bvh/', bvh], [SUB_PATH, dist], ['/', dist]]));
-  const foreign = createServer(handler([['/bvh/', bvh]]));
+  let site = dist;
+  const requests = new Map();
+  const app = createServer(handler([['/bvh/', () => bvh], [SUB_PATH, () => site], ['/', () => site]], requests));
+  const foreign = createServer(handler([['/bvh/', () => bvh]]));
   const [appPort, foreignPort] = [await listen(app), await listen(foreign)];
   return {
     app: `http://127.0.0.1:${appPort}`,
     foreign: `http://127.0.0.1:${foreignPort}`,
+    requests,
+    deploy: (dir) => { site = dir; },
     // Idle keep-alive connections are closed too: after close() nothing more is served.
     close: () => Promise.all([app, foreign].map((s) => new Promise((ok) => {
       s.close(ok);
