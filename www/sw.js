@@ -67,7 +67,7 @@ async function respond(request) {
   const navigate = request.mode === 'navigate';
   const { waiting } = self.registration;
   // A navigation that leaves no other page of this build open: the new build may take over, and
-  // this navigation reloads once it has (a page already loaded stays on its build).
+  // this navigation answers with a reload, which it serves (a page still open stays on its build).
   if (navigate && waiting && (await self.clients.matchAll()).length < 2) {
     waiting.postMessage(TAKE_OVER);
     // The icon as index.html's: a page without one makes the browser ask for /favicon.ico.

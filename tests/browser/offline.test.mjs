@@ -91,6 +91,17 @@ async function seen(page) {
   };
 }
 
+/** Has the browser check for a new sw.js now (a visit makes it check when it sees fit: Chromium,
+ * once the page's loads are over, not always within a minute), and waits for its install to end.
+ * Returns the waiting worker's state (`none` where none installed) and the engine glue that this
+ * page gets when it loads it again, as it does to restart its engine. */
+const checkForUpdate = (page) => page.evaluate(async () => {
+  const registration = await navigator.serviceWorker.getRegistration();
+  await registration.update();
+  while (registration.installing) await new Promise((ok) => { setTimeout(ok, 50); });
+  return { waiting: registration.waiting?.state ?? 'none', glue: (await (await fetch('motif-worker.js')).text()).match(/motifTestBuild = '(\w+)'/)[1] };
+});
+
 async function visit(page) {
   await page.reload();
   await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
@@ -111,17 +122,8 @@ test('a new deploy: an open page stays on its build while the new one installs; 
     srv.deploy(b.dir);
     srv.requests.clear();
     await visit(page);
-    // A visit makes the browser check sw.js when it sees fit (Chromium: once the page's loads are
-    // over, not always within a minute); here at once. B installs, then waits.
-    const registration = await page.evaluate(async () => {
-      const r = await navigator.serviceWorker.getRegistration();
-      await r.update();
-      while (r.installing) await new Promise((ok) => { setTimeout(ok, 50); });
-      return { waiting: r.waiting?.state ?? 'none', glue: await (await fetch('motif-worker.js')).text() };
-    });
-    // This page and its engine are A's, and what they load stays A's.
-    assert.equal(registration.waiting, 'installed');
-    assert.match(registration.glue, /self\.motifTestBuild = 'A'/);
+    // B installs, then waits: this page and its engine are A's, and what they load stays A's.
+    assert.deepEqual(await checkForUpdate(page), { waiting: 'installed', glue: 'A' });
     assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache, b.cache].sort() });
     // B's install took the unchanged files from the HTTP cache: only the changed ones were downloaded.
     srv.requests.delete(`${SUB_PATH}sw.js`);
@@ -129,6 +131,29 @@ test('a new deploy: an open page stays on its build while the new one installs; 
 
     await visit(page);
     assert.deepEqual(await seen(page), { page: 'B', engine: 'B', caches: [b.cache] });
+    assert.deepEqual(page.errors, []);
+  } finally {
+    await browser.close();
+    await srv.close();
+    remove();
+  }
+});
+
+test('a deploy half done (the new page and service worker, the old engine glue) is not kept: the page stays on its build', { timeout: 180_000 }, async () => {
+  requireBuild(TEST_BUILD);
+  const { made: [a, b], remove } = deploys(['A', 'B']);
+  copyFileSync(join(a.dir, 'motif-worker.js'), join(b.dir, 'motif-worker.js'));
+  const srv = await servers({ dist: a.dir });
+  const browser = await launchWithProfile({ webgpu: false });
+  try {
+    const page = await loadPage(browser.context, srv.app + SUB_PATH);
+    await settled(page);
+    srv.deploy(b.dir);
+    await visit(page);
+    // B's worker finds A's glue where it names its own, in the HTTP cache and on the server: it
+    // keeps nothing and is dropped.
+    assert.deepEqual(await checkForUpdate(page), { waiting: 'none', glue: 'A' });
+    assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache] });
     assert.deepEqual(page.errors, []);
   } finally {
     await browser.close();
