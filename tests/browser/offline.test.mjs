@@ -108,56 +108,50 @@ async function visit(page) {
   await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
 }
 
-test('a new deploy: an open page stays on its build while the new one installs; the next visit is all the new build, its old cache dropped', { timeout: 240_000 }, async () => {
+/** Deploys A and B (`change(a, b)` edits them first), the server on A and a browser with a profile
+ * that has loaded A from SUB_PATH and kept it; runs `visits({ a, b, srv, page })`, then closes and
+ * deletes everything. */
+async function fromDeployA(visits, change = () => {}) {
   requireBuild(TEST_BUILD);
   const { made: [a, b], remove } = deploys(['A', 'B']);
+  change(a, b);
   const srv = await servers({ dist: a.dir });
   const browser = await launchWithProfile({ webgpu: false });
   try {
     const page = await loadPage(browser.context, srv.app + SUB_PATH);
     await settled(page);
-    await visit(page);
-    assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache] });
-
-    srv.deploy(b.dir);
-    srv.requests.clear();
-    await visit(page);
-    // B installs, then waits: this page and its engine are A's, and what they load stays A's.
-    assert.deepEqual(await checkForUpdate(page), { waiting: 'installed', glue: 'A' });
-    assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache, b.cache].sort() });
-    // B's install took the unchanged files from the HTTP cache: only the changed ones were downloaded.
-    srv.requests.delete(`${SUB_PATH}sw.js`);
-    assert.deepEqual(new Map([...srv.requests].sort()), new Map([[SUB_PATH, 1], [`${SUB_PATH}motif-worker.js`, 1]]));
-
-    await visit(page);
-    assert.deepEqual(await seen(page), { page: 'B', engine: 'B', caches: [b.cache] });
+    await visits({ a, b, srv, page });
     assert.deepEqual(page.errors, []);
   } finally {
     await browser.close();
     await srv.close();
     remove();
   }
-});
+}
 
-test('a deploy half done (the new page and service worker, the old engine glue) is not kept: the page stays on its build', { timeout: 180_000 }, async () => {
-  requireBuild(TEST_BUILD);
-  const { made: [a, b], remove } = deploys(['A', 'B']);
-  copyFileSync(join(a.dir, 'motif-worker.js'), join(b.dir, 'motif-worker.js'));
-  const srv = await servers({ dist: a.dir });
-  const browser = await launchWithProfile({ webgpu: false });
-  try {
-    const page = await loadPage(browser.context, srv.app + SUB_PATH);
-    await settled(page);
-    srv.deploy(b.dir);
-    await visit(page);
-    // B's worker finds A's glue where it names its own, in the HTTP cache and on the server: it
-    // keeps nothing and is dropped.
-    assert.deepEqual(await checkForUpdate(page), { waiting: 'none', glue: 'A' });
-    assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache] });
-    assert.deepEqual(page.errors, []);
-  } finally {
-    await browser.close();
-    await srv.close();
-    remove();
-  }
-});
+test('a new deploy: an open page stays on its build while the new one installs; the next visit is all the new build, its old cache dropped', { timeout: 240_000 }, () => fromDeployA(async ({ a, b, srv, page }) => {
+  await visit(page);
+  assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache] });
+
+  srv.deploy(b.dir);
+  srv.requests.clear();
+  await visit(page);
+  // B installs, then waits: this page and its engine are A's, and what they load stays A's.
+  assert.deepEqual(await checkForUpdate(page), { waiting: 'installed', glue: 'A' });
+  assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache, b.cache].sort() });
+  // B's install took the unchanged files from the HTTP cache: only the changed ones were downloaded.
+  srv.requests.delete(`${SUB_PATH}sw.js`);
+  assert.deepEqual(new Map([...srv.requests].sort()), new Map([[SUB_PATH, 1], [`${SUB_PATH}motif-worker.js`, 1]]));
+
+  await visit(page);
+  assert.deepEqual(await seen(page), { page: 'B', engine: 'B', caches: [b.cache] });
+}));
+
+test('a deploy half done (the new page and service worker, the old engine glue) is not kept: the page stays on its build', { timeout: 180_000 }, () => fromDeployA(async ({ a, b, srv, page }) => {
+  srv.deploy(b.dir);
+  await visit(page);
+  // B's worker finds A's glue where it names its own, in the HTTP cache and on the server: it
+  // keeps nothing and is dropped.
+  assert.deepEqual(await checkForUpdate(page), { waiting: 'none', glue: 'A' });
+  assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache] });
+}, (a, b) => copyFileSync(join(a.dir, 'motif-worker.js'), join(b.dir, 'motif-worker.js'))));
