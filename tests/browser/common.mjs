@@ -45,7 +45,7 @@ const CONTEXT = { viewport: { width: 1280, height: 720 }, acceptDownloads: true 
 export async function launch({ webgpu }) {
   // playwright gives every launch a fresh temporary profile (the --user-data-dir of toolchain.md),
   // and each of its contexts is a private window's: its HTTP cache is in memory and keeps no file
-  // over a few MB.
+  // over about 6.5 MB.
   return chromium.launch(chromiumOptions({ webgpu }));
 }
 

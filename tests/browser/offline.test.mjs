@@ -2,7 +2,7 @@
 // keeps the build's files and serves them when no server answers. These specs run on
 // dist-offline/ (scripts/test-browser.sh build: the test page with its service worker), and on
 // dist/ too where that is scripts/site.sh's optimised site.
-import { test } from 'node:test';
+import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { appendFileSync, copyFileSync, cpSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -25,6 +25,14 @@ function oncePerFile(dir) {
   return new Map(readdirSync(dir).map((name) => [SUB_PATH + (name === 'index.html' ? '' : name), 1]));
 }
 
+// One browser with a profile on disk for all: a private window's HTTP cache (in memory) keeps no
+// file as large as the engine's wasm, which the service worker would then download again. Each
+// spec has servers of its own, so its own origin (service worker, caches). One browser for all:
+// in a browser of its own, a spec's update check more often waited a minute (Chromium's doing).
+let browser;
+before(async () => { browser = await launchWithProfile({ webgpu: false }); });
+after(() => browser?.close());
+
 /** Resolves once the page's registration has an active worker and no installing one. */
 const settled = (page) => page.evaluate(async () => {
   const registration = await navigator.serviceWorker.ready;
@@ -36,11 +44,8 @@ for (const dir of builds) {
   test(`${relative(ROOT, dir)}/: a first visit from a sub-path downloads each file once, and the app then opens with no server, on the demo clip`, { timeout: 180_000 }, async () => {
     requireBuild(dir);
     const srv = await servers({ dist: dir });
-    // A profile on disk: a private window's HTTP cache (in memory) keeps no file as large as the
-    // engine's wasm, which its service worker then downloads again.
-    const browser = await launchWithProfile({ webgpu: false });
+    const page = await loadPage(browser.context, srv.app + SUB_PATH);
     try {
-      const page = await loadPage(browser.context, srv.app + SUB_PATH);
       // Registered once the engine has loaded, it is active once it has kept every file.
       assert.equal(new URL(await settled(page)).pathname, SUB_PATH);
       assert.deepEqual(new Map([...srv.requests].sort()), new Map([...oncePerFile(dir)].sort()));
@@ -57,7 +62,8 @@ for (const dir of builds) {
       await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
       assert.deepEqual(page.errors, []);
     } finally {
-      await browser.close();
+      await browser.context.setOffline(false);
+      await page.close();
       await srv.close();
     }
   });
@@ -102,34 +108,36 @@ const checkForUpdate = (page) => page.evaluate(async () => {
   return { waiting: registration.waiting?.state ?? 'none', glue: (await (await fetch('motif-worker.js')).text()).match(/motifTestBuild = '(\w+)'/)[1] };
 });
 
+// In about one run in three, Chromium held an update check or a new worker's activation (and the
+// loads of the page it then controls) for about a minute: hence the generous waits.
+const STALL = 120_000;
+
 async function visit(page) {
   await page.reload();
-  await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
-  await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: STALL });
+  await page.waitForFunction(() => !document.querySelector('#device').textContent.startsWith('Starting'), null, { timeout: STALL });
 }
 
-/** Deploys A and B (`change(a, b)` edits them first), the server on A and a browser with a profile
- * that has loaded A from SUB_PATH and kept it; runs `visits({ a, b, srv, page })`, then closes and
- * deletes everything. */
+/** Deploys A and B (`change(a, b)` edits them first), the server on A and a page that has loaded
+ * A from SUB_PATH and kept it; runs `visits({ a, b, srv, page })`, then closes and deletes them. */
 async function fromDeployA(visits, change = () => {}) {
   requireBuild(TEST_BUILD);
   const { made: [a, b], remove } = deploys(['A', 'B']);
   change(a, b);
   const srv = await servers({ dist: a.dir });
-  const browser = await launchWithProfile({ webgpu: false });
+  const page = await loadPage(browser.context, srv.app + SUB_PATH);
   try {
-    const page = await loadPage(browser.context, srv.app + SUB_PATH);
     await settled(page);
     await visits({ a, b, srv, page });
     assert.deepEqual(page.errors, []);
   } finally {
-    await browser.close();
+    await page.close();
     await srv.close();
     remove();
   }
 }
 
-test('a new deploy: an open page stays on its build while the new one installs; the next visit is all the new build, its old cache dropped', { timeout: 240_000 }, () => fromDeployA(async ({ a, b, srv, page }) => {
+test('a new deploy: an open page stays on its build while the new one installs; the next visit is all the new build, its old cache dropped', { timeout: 360_000 }, () => fromDeployA(async ({ a, b, srv, page }) => {
   await visit(page);
   assert.deepEqual(await seen(page), { page: 'A', engine: 'A', caches: [a.cache] });
 
@@ -147,7 +155,7 @@ test('a new deploy: an open page stays on its build while the new one installs; 
   assert.deepEqual(await seen(page), { page: 'B', engine: 'B', caches: [b.cache] });
 }));
 
-test('a deploy half done (the new page and service worker, the old engine glue) is not kept: the page stays on its build', { timeout: 180_000 }, () => fromDeployA(async ({ a, b, srv, page }) => {
+test('a deploy half done (the new page and service worker, the old engine glue) is not kept: the page stays on its build', { timeout: 240_000 }, () => fromDeployA(async ({ a, b, srv, page }) => {
   srv.deploy(b.dir);
   await visit(page);
   // B's worker finds A's glue where it names its own, in the HTTP cache and on the server: it
