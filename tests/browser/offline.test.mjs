@@ -108,8 +108,8 @@ const checkForUpdate = (page) => page.evaluate(async () => {
   return { waiting: registration.waiting?.state ?? 'none', glue: (await (await fetch('motif-worker.js')).text()).match(/motifTestBuild = '(\w+)'/)[1] };
 });
 
-// In about one run in three, Chromium held an update check or a new worker's activation (and the
-// loads of the page it then controls) for about a minute: hence the generous waits.
+// In 9 of 35 runs here, Chromium held an update check or a new worker's activation (and the loads
+// of the page it then controls) for about a minute: hence the generous waits.
 const STALL = 120_000;
 
 async function visit(page) {
