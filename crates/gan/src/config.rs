@@ -93,7 +93,7 @@ pub struct Config {
     pub check_every: usize,
     pub seed: u64,
     /// A finished model whose samples move any joint more than this many times as fast as the clip
-    /// is trained again with the next seed ([`crate::training::Training`]); 0 switches the check off.
+    /// is trained again from another seed ([`crate::training::Training`]); 0 switches the check off.
     pub pace_limit: f64,
 }
 

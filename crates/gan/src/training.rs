@@ -1,7 +1,7 @@
 //! Training a prepared clip into a [`Model`], with a pace check at the end: a pyramid can come out
 //! with its legs running several times the clip's pace while the mean speed over all joints looks
 //! normal (a jump whose coarse levels diverged). The check samples the finished model and, where
-//! one joint runs too fast, trains again with the next seed.
+//! one joint runs too fast, trains again from another seed.
 
 use super::config::Config;
 use super::motion_model::{GenerateOptions, Model, Prepared};
@@ -12,6 +12,13 @@ use burn::prelude::*;
 const MAX_RETRAINS: usize = 2;
 /// Samples the check draws, each twice the clip's length, straight from the network.
 const CHECK_SAMPLES: u64 = 2;
+
+/// The training seed of retrain `k` (1, 2, …) of a training from `seed`: 2^32 apart, above any
+/// seed a person types, so a retrain of seed 1 is never seed 2's own training (with `seed + 1`,
+/// a jump's seeds 0, 1 and 2 all ended on one model).
+fn retrain_seed(seed: u64, k: usize) -> u64 {
+    seed.wrapping_add((k as u64) << 32)
+}
 
 /// How fast a model's samples move their fastest joint, against the clip.
 #[derive(Clone, Debug, PartialEq)]
@@ -79,7 +86,7 @@ impl Training {
             self.kept = if passed { Some(self.checked.len() - 1) } else { self.calmest() };
             return Ok(progress);
         }
-        self.config.seed += 1;
+        self.config.seed = retrain_seed(self.checked[0].1.seed, self.checked.len());
         self.trainer = Trainer::new(self.prepared.train_data(), self.config.clone(), &self.device)?;
         Ok(self.trainer.progress())
     }
@@ -94,18 +101,22 @@ impl Training {
         let limit = self.config.pace_limit;
         let last = self.checked.len().saturating_sub(1);
         let failed = self.checked.iter().enumerate().filter(|(_, (_, pace))| limit > 0.0 && pace.ratio > limit);
+        let name = |k: usize| match k {
+            0 => format!("seed {}", self.checked[0].1.seed),
+            k => format!("retrain {k}"),
+        };
         failed
             .map(|(k, (_, pace))| {
                 let then = match (k < last, self.kept) {
-                    (true, _) => format!("trained again with seed {}", pace.seed + 1),
-                    (false, Some(kept)) => {
-                        format!("kept seed {}, the calmest of {} trainings", self.checked[kept].1.seed, self.checked.len())
-                    }
+                    (true, _) => "trained again from another seed".into(),
+                    (false, Some(kept)) => format!("kept {}, the calmest of {} trainings", name(kept), self.checked.len()),
                     (false, None) => "training again".into(),
                 };
                 format!(
-                    "seed {}'s samples moved {} {:.1}× as fast as the clip (limit {limit}×): {then}",
-                    pace.seed, pace.joint, pace.ratio
+                    "{}'s samples moved {} {:.1}× as fast as the clip (limit {limit}×): {then}",
+                    name(k),
+                    pace.joint,
+                    pace.ratio
                 )
             })
             .collect()
@@ -174,8 +185,8 @@ mod tests {
         }
         pollster::block_on(training.step(1)).unwrap();
         let first = training.checked[0].0.clone();
-        assert!(!training.is_done() && training.trainer().progress().iteration > 0, "stopped inside seed 8's training");
-        assert_eq!(training.finish().unwrap(), first, "seed 7's whole model, not seed 8's first level");
+        assert!(!training.is_done() && training.trainer().progress().iteration > 0, "stopped inside retrain 1");
+        assert_eq!(training.finish().unwrap(), first, "seed 7's whole model, not retrain 1's first level");
     }
 
     #[test]
@@ -195,11 +206,18 @@ mod tests {
     #[test]
     fn a_model_over_the_limit_is_trained_again_and_the_calmest_is_kept() {
         let (paces, notes, model) = trained(1e-9);
-        assert_eq!(paces.iter().map(|p| p.seed).collect::<Vec<_>>(), [7, 8, 9], "two retrains, each with the next seed");
+        let seeds: Vec<u64> = paces.iter().map(|p| p.seed).collect();
+        assert_eq!(seeds, [7, 7 + (1 << 32), 7 + (2 << 32)], "two retrains, on seeds no other training starts from");
         assert_eq!(notes.len(), 3, "{notes:?}");
-        assert!(notes[0].starts_with("seed 7's samples moved ") && notes[1].ends_with("trained again with seed 9"), "{notes:?}");
-        let calmest = paces.iter().min_by(|a, b| a.ratio.total_cmp(&b.ratio)).unwrap();
-        assert!(notes[2].ends_with(&format!("kept seed {}, the calmest of 3 trainings", calmest.seed)), "{notes:?}");
+        assert!(
+            notes[0].starts_with("seed 7's samples moved ") && notes[0].ends_with("trained again from another seed"),
+            "{notes:?}"
+        );
+        assert!(notes[1].starts_with("retrain 1's samples moved "), "{notes:?}");
+        let calmest = (0..3).min_by(|&a, &b| paces[a].ratio.total_cmp(&paces[b].ratio)).unwrap();
+        let kept = if calmest == 0 { "seed 7".to_string() } else { format!("retrain {calmest}") };
+        assert!(notes[2].ends_with(&format!("kept {kept}, the calmest of 3 trainings")), "{notes:?}");
+        let calmest = &paces[calmest];
         let (_, _, plain) = trained(0.0);
         assert_eq!(calmest.seed == 7, model.gan == plain.gan, "the kept model is the calmest seed's");
     }
