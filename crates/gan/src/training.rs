@@ -72,7 +72,7 @@ impl Training {
     }
 
     /// Runs up to `iterations` iterations; when the last level ends, runs the pace check, and
-    /// where it fails starts again from the next seed (the progress then starts from 0).
+    /// where it fails starts again from another seed (the progress then starts from 0).
     pub async fn step(&mut self, iterations: usize) -> Result<Progress, TrainError> {
         let progress = self.trainer.step(iterations).await?;
         if !progress.done || self.kept.is_some() {

@@ -79,7 +79,7 @@ impl TrainingRun {
         self.training.has_finished_model()
     }
 
-    /// What the pace check did (a retrain with the next seed), as sentences for the page.
+    /// What the pace check did (a retrain from another seed), as sentences for the page.
     pub fn notes(&self) -> Vec<String> {
         self.training.notes()
     }
