@@ -20,7 +20,7 @@
 //! Results on part of the skeleton or at another scale are scored on the shared joints.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan|match] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
+//! [engine=gan|match|files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
 //! post-processing of the shipped samples (drift control, foot fix); keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128, pace: the pace
