@@ -150,15 +150,17 @@ fn read_clip(path: &Path) -> Motion {
     Motion::from_bvh(&bvh).without_reference_pose()
 }
 
-/// The `.bvh` files in `dir` whose names start with `prefix`, in name order.
-fn files(dir: &Path, prefix: &str) -> Vec<PathBuf> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "bvh") && p.file_name().unwrap().to_string_lossy().starts_with(prefix))
-        .collect();
+/// The entries of `dir` that `keep` accepts, in name order (none where `dir` is missing).
+fn entries(dir: &Path, keep: impl Fn(&Path) -> bool) -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> =
+        std::fs::read_dir(dir).map_or(vec![], |d| d.map(|e| e.unwrap().path()).filter(|p| keep(p)).collect());
     paths.sort();
     paths
+}
+
+/// The `.bvh` files in `dir` whose names start with `prefix`.
+fn files(dir: &Path, prefix: &str) -> Vec<PathBuf> {
+    entries(dir, |p| p.extension().is_some_and(|e| e == "bvh") && p.file_name().unwrap().to_string_lossy().starts_with(prefix))
 }
 
 /// One model's output files (see the module's docs), each scored on the joints it shares with
@@ -258,12 +260,9 @@ fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
     }
 }
 
-/// The model directories under a clip's directory, in name order.
+/// The model directories under a clip's directory.
 fn model_dirs(dir: &Path) -> Vec<PathBuf> {
-    let mut dirs: Vec<PathBuf> =
-        std::fs::read_dir(dir).map_or(vec![], |d| d.map(|e| e.unwrap().path()).filter(|p| p.is_dir()).collect());
-    dirs.sort();
-    dirs
+    entries(dir, Path::is_dir)
 }
 
 fn configure(config: &mut Config, key: &str, value: &str) {

@@ -232,20 +232,10 @@ pub struct SharedJoints {
     pub scale: f32,
 }
 
-impl SharedJoints {
-    fn all(motion: &Motion) -> SharedJoints {
-        let used = motion.skeleton.joints.iter().map(|j| j.name.clone()).collect();
-        SharedJoints { used, missing: vec![], extra: vec![], scale: 1.0 }
-    }
-}
-
 /// Scores `result` against `original` on the joints they share by name, so the output of a tool
 /// that drops or adds joints, or works at another scale, can be put beside Motif's
 /// ([`on_shared_joints`]). Same skeleton: the same as [`evaluate`].
 pub fn evaluate_shared(original: &Motion, result: &Motion) -> Result<(Metrics, SharedJoints), String> {
-    if original.skeleton == result.skeleton {
-        return Ok((evaluate(original, result), SharedJoints::all(original)));
-    }
     let (a, b, shared) = on_shared_joints(original, result)?;
     Ok((evaluate(&a, &b), shared))
 }
@@ -254,11 +244,11 @@ pub fn evaluate_shared(original: &Motion, result: &Motion) -> Result<(Metrics, S
 /// the result scaled to the original's total bone length: two motions any metric can compare.
 pub fn on_shared_joints(original: &Motion, result: &Motion) -> Result<(Motion, Motion, SharedJoints), String> {
     // Same names on another scale (GANimator's walk output) still needs the rescale below.
-    if original.skeleton == result.skeleton {
-        return Ok((original.clone(), result.clone(), SharedJoints::all(original)));
-    }
     let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
     let (ours, theirs) = (names(original), names(result));
+    if original.skeleton == result.skeleton {
+        return Ok((original.clone(), result.clone(), SharedJoints { used: ours, missing: vec![], extra: vec![], scale: 1.0 }));
+    }
     let used: Vec<String> = ours.iter().filter(|n| theirs.contains(n)).cloned().collect();
     let missing = ours.iter().filter(|n| !used.contains(n)).cloned().collect();
     let extra = theirs.iter().filter(|n| !used.contains(n)).cloned().collect();
