@@ -18,9 +18,10 @@
 //! reconstruction of the clip) and `train_cpu_s` (a number), each optional; `DIR/CLIP/original.bvh`,
 //! when there, replaces the shared clip (the same motion with joints renamed for the tool).
 //! Results on part of the skeleton or at another scale are scored on the shared joints.
+//! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan|match|files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
+//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
 //! post-processing of the shipped samples (drift control, foot fix); keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128, pace: the pace
@@ -142,6 +143,16 @@ enum Engine {
     Gan,
     Matching,
     Files(PathBuf),
+}
+
+impl Engine {
+    fn label(&self) -> &'static str {
+        match self {
+            Engine::Gan => "gan",
+            Engine::Matching => "match",
+            Engine::Files(_) => "files",
+        }
+    }
 }
 
 fn read_clip(path: &Path) -> Motion {
@@ -311,7 +322,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut clips, mut seeds, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 2usize);
     let mut setup = Setup { samples: 4, post: (true, true), ..Setup::default() };
-    let (mut engine, mut results_dir) = ("gan", None);
+    let (mut engine_names, mut results_dir) = ("gan", None);
     let mut config = Config::preset(Preset::Balanced);
     for arg in &args {
         let (key, value) = arg.split_once('=').unwrap_or_else(|| panic!("{arg}: expected key=value"));
@@ -331,36 +342,39 @@ fn main() {
                     _ => panic!("post=both|drift|fix|none"),
                 }
             }
-            "engine" => engine = value,
+            "engine" => engine_names = value,
             "results" => results_dir = Some(PathBuf::from(value)),
             _ => configure(&mut config, key, value),
         }
     }
-    let engine = match engine {
-        "gan" => Engine::Gan,
-        "match" => Engine::Matching,
-        "files" => Engine::Files(results_dir.expect("engine=files needs results=DIR")),
-        _ => panic!("engine=gan|match|files"),
-    };
-    match &engine {
-        Engine::Gan => println!("config: {config:?}"),
-        Engine::Matching => println!("engine: motion matching"),
-        Engine::Files(dir) => println!("engine: the files under {}", dir.display()),
+    let engines: Vec<Engine> = engine_names
+        .split(',')
+        .map(|name| match name {
+            "gan" => Engine::Gan,
+            "match" => Engine::Matching,
+            "files" => Engine::Files(results_dir.clone().expect("engine=files needs results=DIR")),
+            _ => panic!("engine=gan|match|files, or a list of them"),
+        })
+        .collect();
+    for engine in &engines {
+        match engine {
+            Engine::Gan => println!("gan: {config:?}"),
+            Engine::Matching => println!("match: motion matching"),
+            Engine::Files(dir) => println!("files: the files under {}", dir.display()),
+        }
     }
-    let mut loaded = vec![];
+    // One table row per clip and engine, grouped by clip.
+    let mut rows: Vec<(String, &Engine, Motion)> = vec![];
     for name in &clips {
-        let renamed = match &engine {
-            Engine::Files(dir) => Some(dir.join(name).join("original.bvh")).filter(|p| p.exists()),
-            _ => None,
-        };
-        let motion = match renamed {
-            Some(path) => read_clip(&path),
-            None => {
-                let Some(text) = clip_text(name) else { continue };
-                Motion::from_bvh(&motif_bvh::read(&text).expect("shared clip parses")).without_reference_pose()
-            }
-        };
-        loaded.push((name.to_string(), motion));
+        let Some(text) = clip_text(name) else { continue };
+        let shared = Motion::from_bvh(&motif_bvh::read(&text).expect("shared clip parses")).without_reference_pose();
+        for engine in &engines {
+            let renamed = match engine {
+                Engine::Files(dir) => Some(dir.join(name).join("original.bvh")).filter(|p| p.exists()),
+                _ => None,
+            };
+            rows.push((name.to_string(), engine, renamed.map_or_else(|| shared.clone(), |path| read_clip(&path))));
+        }
     }
     type Column = (&'static str, fn(&Run) -> f64);
     let columns: [Column; 24] = [
@@ -390,29 +404,30 @@ fn main() {
         ("0.5× speed", |r| r.short.speed),
     ];
     // Files: one run per model directory, whatever `seeds` says.
-    let runs_of = |clip: usize| -> Vec<u64> {
-        match &engine {
-            Engine::Files(dir) => (0..model_dirs(&dir.join(&loaded[clip].0)).len() as u64).collect(),
+    let runs_of = |row: usize| -> Vec<u64> {
+        match rows[row].1 {
+            Engine::Files(dir) => (0..model_dirs(&dir.join(&rows[row].0)).len() as u64).collect(),
             _ => (0..seeds).collect(),
         }
     };
-    let work: Vec<(usize, u64)> = (0..loaded.len()).flat_map(|c| runs_of(c).into_iter().map(move |s| (c, s))).collect();
+    let work: Vec<(usize, u64)> = (0..rows.len()).flat_map(|r| runs_of(r).into_iter().map(move |s| (r, s))).collect();
     let next = AtomicUsize::new(0);
     let results = Mutex::new(vec![]);
     std::thread::scope(|scope| {
         for _ in 0..jobs.max(1) {
             scope.spawn(|| {
-                while let Some(&(clip, seed)) = work.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    let (name, motion) = &loaded[clip];
-                    let r = match &engine {
+                while let Some(&(row, seed)) = work.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let (name, engine, motion) = &rows[row];
+                    let r = match engine {
                         Engine::Gan => run(motion, name, Config { seed, ..config.clone() }, &setup),
                         Engine::Matching => run_matching(motion, seed, setup.samples),
                         Engine::Files(dir) => run_files(motion, &model_dirs(&dir.join(name))[seed as usize]),
                     };
                     let cells: Vec<String> = columns.iter().map(|(label, f)| format!("{label} {:.2}", f(&r))).collect();
-                    println!("{name} seed {seed}: {}", cells.join(", "));
-                    r.notes.iter().for_each(|note| println!("  {name} seed {seed}: {note}"));
-                    results.lock().unwrap().push((clip, r));
+                    let label = engine.label();
+                    println!("{name} {label} seed {seed}: {}", cells.join(", "));
+                    r.notes.iter().for_each(|note| println!("  {name} {label} seed {seed}: {note}"));
+                    results.lock().unwrap().push((row, r));
                 }
             });
         }
@@ -420,9 +435,9 @@ fn main() {
     let results = results.into_inner().unwrap();
     println!("\n| clip | {} |", columns.map(|c| c.0).join(" | "));
     println!("|---|{}", "---:|".repeat(columns.len()));
-    for (c, (name, _)) in loaded.iter().enumerate() {
-        let runs: Vec<&Run> = results.iter().filter(|(k, _)| *k == c).map(|(_, r)| r).collect();
+    for (row, (name, engine, _)) in rows.iter().enumerate() {
+        let runs: Vec<&Run> = results.iter().filter(|(k, _)| *k == row).map(|(_, r)| r).collect();
         let cells = columns.map(|(_, f)| mean_sd(runs.iter().map(|r| f(r))));
-        println!("| {name} ({} seeds) | {} |", runs.len(), cells.join(" | "));
+        println!("| {name} · {} ({} models) | {} |", engine.label(), runs.len(), cells.join(" | "));
     }
 }
