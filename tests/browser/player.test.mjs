@@ -76,6 +76,11 @@ test('speed changes how fast the frames advance, from the menu and the shortcuts
 test('a frame step moves exactly one frame and pauses', async () => {
   const page = await open('demo');
   await pause(page);
+  // A first step puts the clock mid-frame: where the pause left it can be a hair from the next
+  // frame (one run in six stepped from the frame shown to the one after its neighbour).
+  const paused = (await clock(page)).frame;
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction((f) => Number(document.querySelector('#readout').dataset.frame) !== f, paused);
   const { frame } = await clock(page);
   await page.keyboard.press('ArrowRight');
   await page.waitForFunction((f) => Number(document.querySelector('#readout').dataset.frame) !== f, frame);
