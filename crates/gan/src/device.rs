@@ -129,6 +129,6 @@ mod tests {
         assert_eq!(model.check_generation(frames, limit), Ok(()));
         let out = model.generate(&gpu, frames, &GenerateOptions::default()).unwrap();
         assert_eq!(out.frames(), frames);
-        assert!(out.rotations.iter().all(|q| q.is_finite()) && out.translations.iter().all(|p| p.is_finite()));
+        assert!(out.is_finite());
     }
 }

@@ -265,7 +265,7 @@ impl Model {
             let contacts = held_contacts(&out, &layout.feet, &labels, &ground, self.options.contact_speed);
             fix_foot_skate(&mut out, &layout.feet, &contacts, &ground);
         }
-        if !(out.rotations.iter().all(|q| q.is_finite()) && out.translations.iter().all(|p| p.is_finite())) {
+        if !out.is_finite() {
             return Err(format!("seed {}'s motion has non-finite values: try another seed", options.seed));
         }
         Ok(out)
@@ -479,7 +479,7 @@ mod tests {
             let out = model.generate(&device, frames, &options).unwrap();
             assert_eq!(out.frames(), frames);
             assert_eq!(out.frame_time, input.frame_time);
-            assert!(out.rotations.iter().all(|q| q.is_finite()) && out.translations.iter().all(|p| p.is_finite()));
+            assert!(out.is_finite());
             let text = motif_bvh::write(&out.to_bvh());
             let back = motif_bvh::read(&text).expect("generated BVH reads back");
             assert_eq!((back.frames(), back.joints.len()), (frames, input.skeleton.joints.len()));

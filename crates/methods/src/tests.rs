@@ -15,7 +15,7 @@ fn assert_lengths(motion: &Motion, what: &str) {
             let out = run(method, motion, frames, 5);
             assert_eq!(out.frames(), frames, "{what}: {} to {frames}", method.name());
             assert_eq!(out.frame_time, motion.frame_time, "{what}: {} keeps the frame rate", method.name());
-            assert!(out.rotations.iter().all(|q| q.is_finite()) && out.translations.iter().all(|p| p.is_finite()));
+            assert!(out.is_finite());
         }
     }
 }

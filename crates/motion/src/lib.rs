@@ -48,6 +48,11 @@ pub struct Motion {
 }
 
 impl Motion {
+    /// Every rotation and translation is a number (a diverged model's output may not be).
+    pub fn is_finite(&self) -> bool {
+        self.rotations.iter().all(|q| q.is_finite()) && self.translations.iter().all(|p| p.is_finite())
+    }
+
     pub fn frames(&self) -> usize {
         if self.skeleton.is_empty() { 0 } else { self.rotations.len() / self.skeleton.len() }
     }
