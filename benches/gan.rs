@@ -133,7 +133,8 @@ impl Window {
 /// Every level's iteration figures over `window`.
 fn per_level(prepared: &Prepared, preset: Preset, device: &Device, window: Window, dispatches: &Dispatches) -> Vec<Level> {
     let Window { warm, n } = window;
-    let config = Config { iterations: warm + n + 1, ..Config::preset(preset) };
+    // The same count at every level, so that each level's window ends where the level does.
+    let config = Config { iterations: warm + n + 1, coarse_emphasis: 0.0, ..Config::preset(preset) };
     let mut trainer = Trainer::new(prepared.train_data(), config, device).unwrap();
     let lengths = trainer.lengths().to_vec();
     let mut out = vec![];

@@ -24,7 +24,7 @@
 //! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
 //! post-processing of the shipped samples (drift control, foot fix); keys as in `Config` (critic, fresh, replay, pool, znoise=
-//! sample|channel, scaling=channel|rotations, iterations, lr, hidden=64,128,128, pace: the pace
+//! sample|channel, scaling=channel|rotations, iterations, coarse (coarse_emphasis), lr, hidden=64,128,128, pace: the pace
 //! check's limit, 0 = off).
 
 mod common;
@@ -282,6 +282,7 @@ fn configure(config: &mut Config, key: &str, value: &str) {
         "preset" => *config = Config { seed: config.seed, ..Config::preset(Preset::parse(value).expect("a preset name")) },
         "hidden" => config.hidden = value.split(',').map(|v| v.parse().unwrap()).collect(),
         "iterations" => config.iterations = number(value) as usize,
+        "coarse" => config.coarse_emphasis = number(value) as f32,
         "critic" => config.critic_steps = number(value) as usize,
         "fresh" => config.fresh_fakes = value == "1" || value == "true",
         "replay" => config.replay = number(value) as usize,

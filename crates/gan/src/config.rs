@@ -70,8 +70,12 @@ pub struct Config {
     pub growth: f32,
     /// Hidden widths of both networks (the generator maps C → … → C, the critic C → … → 1).
     pub hidden: Vec<usize>,
-    /// Training iterations per level.
+    /// Training iterations of the finest level.
     pub iterations: usize,
+    /// Coarser levels train longer: level k runs `iterations × (finest length / its length)^this`
+    /// (0: the same count everywhere; 1: the same work everywhere). Coarse iterations are cheap,
+    /// and a coarse level that has not learnt the clip's order holds every finer level back.
+    pub coarse_emphasis: f32,
     /// Critic updates per generator update.
     pub critic_steps: usize,
     /// Each critic update sees a freshly drawn fake (GANimator), not one fake shared by all.
@@ -104,17 +108,21 @@ impl Config {
     /// samples, one scale for all rotations): about twice the time, more coverage, planted feet
     /// and smoothness, less diversity.
     pub fn preset(preset: Preset) -> Config {
-        let (hidden, iterations, critic_steps, learning_rate) = match preset {
-            Preset::Fast => (vec![64, 128, 128], 50, 1, 5e-4),
-            Preset::Balanced => (vec![64, 128, 128], 100, 1, 5e-4),
-            Preset::Quality => (vec![64, 128, 128], 100, 3, 5e-4),
-            Preset::Tiny => (vec![16, 16], 4, 1, 5e-4),
+        // Every level does the same work (coarse_emphasis 1): the coarsest, a fifth of the clip,
+        // trains five times the finest's iterations. For the cost of 100 iterations at every
+        // level it fits the clip far closer (the quality bench's `coarse=` key: floor, coverage).
+        let (hidden, iterations, coarse_emphasis, critic_steps) = match preset {
+            Preset::Fast => (vec![64, 128, 128], 30, 1.0, 1),
+            Preset::Balanced => (vec![64, 128, 128], 60, 1.0, 1),
+            Preset::Quality => (vec![64, 128, 128], 60, 1.0, 3),
+            Preset::Tiny => (vec![16, 16], 4, 0.0, 1),
         };
         let mut config = Config {
             hidden,
             iterations,
+            coarse_emphasis,
             critic_steps,
-            learning_rate,
+            learning_rate: 5e-4,
             coarsest_ratio: 0.2,
             growth: 4.0 / 3.0,
             lambda_gp: 1.0,

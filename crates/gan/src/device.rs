@@ -93,7 +93,7 @@ mod tests {
         };
         let first_level = |device: &Device| {
             let mut t = Trainer::new(prepared.train_data(), config.clone(), device).unwrap();
-            pollster::block_on(t.step(config.iterations)).unwrap();
+            pollster::block_on(t.step(t.iterations_at(0))).unwrap();
             t.finish().unwrap()
         };
         let (cpu, gpu_gan) = (first_level(&Device::flex()), first_level(&gpu));

@@ -230,6 +230,7 @@ impl Trainer {
             if self.run.is_none() {
                 self.start_level();
             }
+            let level_iterations = self.iterations_at(self.trained.len());
             let level_done = {
                 let run = self.run.as_mut().unwrap();
                 let inputs = Inputs {
@@ -247,7 +248,7 @@ impl Trainer {
                 });
                 run.pending_count += 1;
                 run.iteration += 1;
-                run.iteration >= self.config.iterations
+                run.iteration >= level_iterations
             };
             left -= 1;
             let at_check = self.run.as_ref().unwrap().pending_count >= self.config.check_every;
@@ -263,7 +264,7 @@ impl Trainer {
     }
 
     pub fn progress(&self) -> Progress {
-        let work = |k: usize| (self.config.iterations * self.lengths[k]) as f64;
+        let work = |k: usize| (self.iterations_at(k) * self.lengths[k]) as f64;
         let total: f64 = (0..self.lengths.len()).map(work).sum();
         let mut done: f64 = (0..self.trained.len()).map(work).sum();
         let (level, iteration) = match &self.run {
@@ -278,7 +279,7 @@ impl Trainer {
             level,
             levels: self.lengths.len(),
             iteration,
-            iterations: self.config.iterations,
+            iterations: self.iterations_at(level.min(self.lengths.len() - 1)),
             losses: self.losses,
             fraction,
             elapsed_s: self.elapsed,
@@ -308,6 +309,13 @@ impl Trainer {
             z_star: self.z_star.clone(),
             generators: self.trained.clone(),
         })
+    }
+
+    /// The iterations level `level` trains for ([`Config::coarse_emphasis`]).
+    pub fn iterations_at(&self, level: usize) -> usize {
+        let finest = *self.lengths.last().unwrap() as f32;
+        let boost = (finest / self.lengths[level] as f32).powf(self.config.coarse_emphasis);
+        (self.config.iterations as f32 * boost).round() as usize
     }
 
     fn widths(&self, outputs: usize) -> Vec<usize> {
@@ -613,6 +621,8 @@ mod tests {
             coarsest_ratio: 0.3,
             growth: 1.6,
             learning_rate: 2e-3,
+            // The tests count iterations per level.
+            coarse_emphasis: 0.0,
             ..Config::preset(Preset::Fast)
         }
     }
@@ -688,6 +698,28 @@ mod tests {
         assert_eq!(gan.generators.len(), gan.lengths.len());
         let out = pollster::block_on(gan.generate_features(&device, 60, 3, 0)).unwrap();
         assert!(out.iter().all(|v| v.is_finite()));
+    }
+
+    #[test]
+    fn coarse_levels_train_longer_by_the_emphasis() {
+        let device = Device::flex();
+        let trainer = |coarse_emphasis| {
+            let config = Config { iterations: 10, coarse_emphasis, ..tiny_config() };
+            Trainer::new(synthetic(48), config, &device).unwrap()
+        };
+        let same_count = trainer(0.0);
+        assert!((0..same_count.lengths().len()).all(|k| same_count.iterations_at(k) == 10));
+        // Emphasis 1: the same work (iterations × frames) at every level, up to rounding.
+        let mut t = trainer(1.0);
+        let lengths = t.lengths().to_vec();
+        for (k, &frames) in lengths.iter().enumerate() {
+            let work = (t.iterations_at(k) * frames) as f32;
+            assert!((work - 480.0).abs() <= frames as f32 / 2.0, "level {k}: {work} for {lengths:?}");
+        }
+        assert!(t.iterations_at(0) > 10);
+        // Level 0 ends after its own count, not the finest level's.
+        let p = pollster::block_on(t.step(t.iterations_at(0))).unwrap();
+        assert_eq!((p.level, p.iteration, p.iterations), (1, 0, t.iterations_at(1)));
     }
 
     #[test]
