@@ -4,7 +4,8 @@
 //!   perfect copy scores 0 diversity, so anything above the floor is what counts);
 //! - `samples` random samples at 2× and 0.5× as shipped (drift control and foot fix on), and at
 //!   2× without them (what the post-processing changes);
-//! - inter-sample diversity between the 2× samples (0 = they copy each other);
+//! - inter-sample diversity between the 2× samples (0 = they copy each other), and, per model,
+//!   the stretches of the clip that none of them shows (`motif_metrics::uncovered`);
 //! - foot skate and jitter over the original's, speed ratio (mean, and of the fastest joint), root drift.
 //!
 //! Means ± standard deviation over training seeds.
@@ -31,7 +32,7 @@ mod common;
 
 use burn::prelude::Device;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, Scaling, Training};
-use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints};
+use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints, uncovered};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
 use std::path::{Path, PathBuf};
@@ -177,15 +178,16 @@ fn files(dir: &Path, prefix: &str) -> Vec<PathBuf> {
 /// One model's output files (see the module's docs), each scored on the joints it shares with
 /// `original`.
 fn run_files(original: &Motion, dir: &Path) -> Run {
-    let score = |paths: Vec<PathBuf>| -> (Scores, Vec<Motion>) {
+    let score = |paths: Vec<PathBuf>| -> (Scores, Vec<Motion>, Option<String>) {
         let mut pairs = paths
             .iter()
             .map(|path| on_shared_joints(original, &read_clip(path)).unwrap_or_else(|e| panic!("{}: {e}", path.display())));
-        let Some((shared_original, first, _)) = pairs.next() else { return (Scores::MISSING, vec![]) };
+        let Some((shared_original, first, _)) = pairs.next() else { return (Scores::MISSING, vec![], None) };
         let results: Vec<Motion> = std::iter::once(first).chain(pairs.map(|(_, result, _)| result)).collect();
-        (summary(&shared_original, &results), results)
+        let note = uncovered_note(&shared_original, &results);
+        (summary(&shared_original, &results), results, note)
     };
-    let (long, samples) = score(files(dir, "long-"));
+    let (long, samples, note) = score(files(dir, "long-"));
     let train_cpu_s = std::fs::read_to_string(dir.join("train_cpu_s")).map_or(f64::NAN, |t| t.trim().parse().unwrap());
     Run {
         train_cpu_s,
@@ -194,8 +196,15 @@ fn run_files(original: &Motion, dir: &Path) -> Run {
         long_raw: score(files(dir, "raw-")).0,
         short: score(files(dir, "short-")).0,
         inter: inter_sample_diversity(&samples).unwrap_or(f64::NAN),
-        notes: vec![],
+        notes: note.into_iter().collect(),
     }
+}
+
+/// Which stretches of the clip none of the 2× samples shows, as a note (none when all show up).
+fn uncovered_note(original: &Motion, samples: &[Motion]) -> Option<String> {
+    let spans = uncovered(original, samples).filter(|spans| !spans.is_empty())?;
+    let spans: Vec<String> = spans.iter().map(|(a, b)| format!("{a:.2}–{b:.2} s")).collect();
+    Some(format!("no 2× sample shows {} of the clip", spans.join(", ")))
 }
 
 fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
@@ -210,6 +219,7 @@ fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
         long_raw: summary(original, &long),
         short: summary(original, &draw(frames(0.5))),
         inter: inter_sample_diversity(&long).unwrap_or(f64::NAN),
+        notes: uncovered_note(original, &long).into_iter().collect(),
         ..Run::default()
     }
 }
@@ -267,7 +277,7 @@ fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
         long_raw: summary(original, &draw(frames(2.0), false)),
         short: summary(original, &draw(frames(0.5), true)),
         inter: inter_sample_diversity(&long).unwrap_or(f64::NAN),
-        notes,
+        notes: notes.into_iter().chain(uncovered_note(original, &long)).collect(),
     }
 }
 

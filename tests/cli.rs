@@ -99,8 +99,10 @@ fn eval_prints_every_metric() {
     let out = motif(&["eval", &file, &file]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.lines().next().unwrap().contains("100.0%"), "a clip covers itself: {text}");
-    assert_eq!(text.lines().count(), motif_metrics::Metrics::COLUMNS.len());
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].contains("100.0%"), "a clip covers itself: {text}");
+    assert_eq!(lines.len(), motif_metrics::Metrics::COLUMNS.len() + 2, "{text}");
+    assert_eq!(lines.last(), Some(&"every stretch of the original shows up in a result"), "{text}");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! different the results are from one another.
 
 use super::{ConstraintArgs, Failure, read_bvh};
-use motif_metrics::{ConstraintScores, Metrics, evaluate_shared, inter_sample_diversity, score_constraints};
+use motif_metrics::{ConstraintScores, Metrics, evaluate_shared, inter_sample_diversity, score_constraints, uncovered};
 use motif_motion::Motion;
 use std::path::{Path, PathBuf};
 
@@ -57,11 +57,12 @@ pub fn run(args: Args) -> Result<(), Failure> {
             seams.push((path, score_constraints(&original, result, &placements, constraints.looping.is_some())));
         }
     }
-    if let [(_, metrics, _)] = results.as_slice() {
+    if let [(_, metrics, result)] = results.as_slice() {
         for (column, value) in Metrics::COLUMNS.iter().zip(metrics.formatted()) {
             println!("{:<18} {:>10}   {}", column.label, value, column.reading);
         }
         seams.iter().for_each(|(path, scores)| print_seams(path, scores));
+        print_uncovered(&original, std::slice::from_ref(result));
         return Ok(());
     }
     println!("| result | {} |", Metrics::COLUMNS.map(|c| c.label).join(" | "));
@@ -71,6 +72,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
     seams.iter().for_each(|(path, scores)| print_seams(path, scores));
     let samples: Vec<Motion> = results.into_iter().map(|(_, _, m)| m).collect();
+    print_uncovered(&original, &samples);
     match inter_sample_diversity(&samples) {
         Some(d) => println!(
             "\ninter-sample diversity {d:.3}   mean global diversity of each result against each other one; 0 = they copy each other"
@@ -139,4 +141,15 @@ fn print_joints(path: &Path, original: &Motion, result: &Motion) -> Result<(), F
         );
     }
     Ok(())
+}
+
+/// Which stretches of the original no result shows: coverage's figure, as moves one can look up.
+fn print_uncovered(original: &Motion, results: &[Motion]) {
+    let Some(spans) = uncovered(original, results) else { return };
+    if spans.is_empty() {
+        println!("\nevery stretch of the original shows up in a result");
+    } else {
+        let spans: Vec<String> = spans.iter().map(|(a, b)| format!("{a:.2}–{b:.2} s")).collect();
+        println!("\nnot in any result: {} of the original", spans.join(", "));
+    }
 }

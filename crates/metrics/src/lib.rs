@@ -286,6 +286,37 @@ pub fn inter_sample_diversity(samples: &[Motion]) -> Option<f64> {
     (!scores.is_empty()).then(|| scores.iter().sum::<f64>() / scores.len() as f64)
 }
 
+/// The stretches of `original`, in seconds from its first frame, that none of `results` shows:
+/// each runs from the start of a coverage window that every result misses to the end of the last
+/// such window in a row. Empty when every window shows up somewhere; `None` for no results,
+/// results on another skeleton, or clips too short for the window. Coverage says how much is
+/// missing; this says which moves.
+pub fn uncovered(original: &Motion, results: &[Motion]) -> Option<Vec<(f64, f64)>> {
+    let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
+    if results.is_empty() || results.iter().any(|r| names(r) != names(original)) {
+        return None;
+    }
+    let feet = find_feet_in(original);
+    let work = at_working_rate(original);
+    let (a, channels) = patch_features(&work, &feet);
+    let mut missed: Vec<bool> = vec![];
+    for result in results {
+        let (b, _) = patch_features(&at_working_rate(result), &feet);
+        let covered = patch::covered_windows(&a, &b, channels)?;
+        missed.resize(covered.len(), true);
+        missed.iter_mut().zip(&covered).for_each(|(m, c)| *m &= !c);
+    }
+    let last_frame = |start: usize| (start + patch::COVERAGE_WINDOW - 1) as f64 * work.frame_time;
+    let mut spans: Vec<(f64, f64)> = vec![];
+    for (start, _) in missed.iter().enumerate().filter(|(_, m)| **m) {
+        match spans.last_mut() {
+            Some(span) if start > 0 && missed[start - 1] => span.1 = last_frame(start),
+            _ => spans.push((start as f64 * work.frame_time, last_frame(start))),
+        }
+    }
+    Some(spans)
+}
+
 /// GANimator's frame dropping: halve the rate while the result stays at or above about 30 fps
 /// (120 → 30, 100 → 50, 60 → 30, 30 stays).
 pub fn ganimator_stride(fps: f64) -> usize {

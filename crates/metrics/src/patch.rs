@@ -75,6 +75,20 @@ fn window_count(len: usize, w: usize) -> usize {
 }
 
 fn coverage(cost: &[f32], rows: usize, cols: usize) -> Option<f64> {
+    let covered = covered(cost, rows, cols)?;
+    Some(covered.iter().filter(|&&c| c).count() as f64 / covered.len() as f64)
+}
+
+/// Whether each of the original's windows (GANimator's count, by start frame) shows up in the
+/// result, both `frames × channels`, row-major; `None` where a clip is too short for the window.
+pub fn covered_windows(original: &[f32], result: &[f32], channels: usize) -> Option<Vec<bool>> {
+    let (rows, cols) = (result.len() / channels.max(1), original.len() / channels.max(1));
+    let mut cost = squared_distances(result, original, channels);
+    cost.iter_mut().for_each(|c| *c = c.sqrt());
+    covered(&cost, rows, cols)
+}
+
+fn covered(cost: &[f32], rows: usize, cols: usize) -> Option<Vec<bool>> {
     let w = COVERAGE_WINDOW;
     let count = window_count(cols, w);
     if count == 0 || rows < w {
@@ -88,8 +102,7 @@ fn coverage(cost: &[f32], rows: usize, cols: usize) -> Option<f64> {
             *b = b.min(s);
         }
     }
-    let covered = best[..count].iter().filter(|&&s| (s as f64 / w as f64) < COVERAGE_THRESHOLD).count();
-    Some(covered as f64 / count as f64)
+    Some(best[..count].iter().map(|&s| (s as f64 / w as f64) < COVERAGE_THRESHOLD).collect())
 }
 
 /// Mean over the result's windows (GANimator's count) of each one's nearest window cost per frame.

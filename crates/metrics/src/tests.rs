@@ -45,6 +45,26 @@ fn shuffled_segments_are_covered_but_diverse_only_below_the_copy_length() {
 }
 
 #[test]
+fn uncovered_names_the_stretch_that_no_result_shows() {
+    // A dance of distinct moves (a walk's second half repeats its first), at 100 fps.
+    let Some(motion) = real_clip("rokoko_jesse_dance.bvh") else { return };
+    assert_eq!(uncovered(&motion, std::slice::from_ref(&motion)), Some(vec![]));
+    assert_eq!(uncovered(&motion, &[]), None);
+    let part = |from: usize, to: usize| motion.sample(&(from..to).map(|f| f as f64).collect::<Vec<_>>(), motion.frame_time);
+    let (half, frames) = (motion.frames() / 2, motion.frames());
+    let working = ganimator_stride(motion.fps()) as f64 * motion.frame_time;
+    let (window, seam) = (patch::COVERAGE_WINDOW as f64 * working, half as f64 * motion.frame_time);
+    let within =
+        |spans: &[(f64, f64)], from: f64, to: f64| spans.iter().all(|&(a, b)| a < b && a >= from - working && b <= to + working);
+    // The first half shows itself: what it misses starts at most a window before its end.
+    let first = uncovered(&motion, &[part(0, half)]).unwrap();
+    assert!(!first.is_empty() && within(&first, seam - window, (frames - 1) as f64 * motion.frame_time), "{first:?}");
+    // With the second half as well, only windows across the seam can be missed.
+    let both = uncovered(&motion, &[part(0, half), part(half, frames)]).unwrap();
+    assert!(within(&both, seam - window, seam + window), "{both:?} around {seam}");
+}
+
+#[test]
 fn twice_as_many_frames_at_the_same_rate_halve_the_speed() {
     let motion = clip();
     let times: Vec<f64> = (0..2 * motion.frames()).map(|f| f as f64 / 2.0).collect();
