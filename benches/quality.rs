@@ -22,9 +22,10 @@
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [key=value ...]`,
+//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [trace=1] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
-//! post-processing of the shipped samples (drift control, foot fix); keys as in `Config` (critic, fresh, replay, pool, znoise=
+//! post-processing of the shipped samples (drift control, foot fix), `trace` notes where each
+//! level's losses ended; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, coarse (coarse_emphasis), lr, hidden=64,128,128, pace: the pace
 //! check's limit, 0 = off).
 
@@ -224,6 +225,21 @@ fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
     }
 }
 
+/// Where level `k` ended: a reconstruction error well above the level's noise amplitude
+/// means it stopped before it learnt the clip.
+fn level_trace(training: &Training, k: usize, losses: motif_gan::Losses) -> String {
+    let trainer = training.trainer();
+    format!(
+        "level {k} ({} frames, {} iterations): reconstruction {:.3} against amplitude {:.3}, critic {:.2}, adversarial {:.2}",
+        trainer.lengths()[k],
+        trainer.iterations_at(k),
+        losses.reconstruction,
+        trainer.amplitudes()[k],
+        losses.critic,
+        losses.adversarial
+    )
+}
+
 /// How models are made and sampled, besides the training config.
 #[derive(Clone, Default)]
 struct Setup {
@@ -233,6 +249,8 @@ struct Setup {
     load: Option<PathBuf>,
     /// Post-processing of the shipped samples (`post=both|drift|fix|none`): drift control, foot fix.
     post: (bool, bool),
+    /// `trace=1`: each trained level's last losses against its noise amplitude, as notes.
+    trace: bool,
 }
 
 /// The model for `name` and `config.seed`: trained (CPU seconds, the pace check's notes) or loaded.
@@ -247,10 +265,19 @@ fn model(original: &Motion, name: &str, config: Config, setup: &Setup) -> (Model
     let prepared = Prepared::new(original, FeatureOptions::default()).unwrap();
     let cpu = common::cpu_seconds("/proc/thread-self/stat");
     let mut training = Training::new(prepared, config, &device).unwrap();
+    let mut levels = vec![];
+    let mut level = 0;
     while !training.is_done() {
-        pollster::block_on(training.step(50)).unwrap();
+        let p = pollster::block_on(training.step(training.config().check_every)).unwrap();
+        // The step that ends a level reports the next one, with the ended level's last losses
+        // (a retrain starts again at 0, and its rejected training's last level goes untraced).
+        if setup.trace && p.level == level + 1 {
+            levels.push(level_trace(&training, level, p.losses));
+        }
+        level = p.level;
     }
-    let notes = training.notes();
+    let mut notes = training.notes();
+    notes.extend(levels);
     let model: Model = training.finish().unwrap();
     let train_cpu_s = common::cpu_seconds("/proc/thread-self/stat") - cpu;
     if let Some(path) = setup.save.as_ref().map(file) {
@@ -344,6 +371,7 @@ fn main() {
             "jobs" => jobs = value.parse().unwrap(),
             "save" => setup.save = Some(PathBuf::from(value)),
             "load" => setup.load = Some(PathBuf::from(value)),
+            "trace" => setup.trace = value == "1" || value == "true",
             "post" => {
                 setup.post = match value {
                     "both" => (true, true),
