@@ -112,7 +112,7 @@ impl Config {
         // trains five times the finest's iterations. For the cost of 100 iterations at every
         // level it fits the clip far closer (the quality bench's `coarse=` key: floor, coverage).
         let (hidden, iterations, coarse_emphasis, critic_steps) = match preset {
-            Preset::Fast => (vec![64, 128, 128], 30, 1.0, 1),
+            Preset::Fast => (vec![64, 128, 128], 40, 1.0, 1),
             Preset::Balanced => (vec![64, 128, 128], 60, 1.0, 1),
             Preset::Quality => (vec![64, 128, 128], 60, 1.0, 3),
             Preset::Tiny => (vec![16, 16], 4, 0.0, 1),
