@@ -244,8 +244,7 @@ pub fn evaluate_shared(original: &Motion, result: &Motion) -> Result<(Metrics, S
 /// the result scaled to the original's total bone length: two motions any metric can compare.
 pub fn on_shared_joints(original: &Motion, result: &Motion) -> Result<(Motion, Motion, SharedJoints), String> {
     // Same names on another scale (GANimator's walk output) still needs the rescale below.
-    let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
-    let (ours, theirs) = (names(original), names(result));
+    let (ours, theirs) = (joint_names(original), joint_names(result));
     if original.skeleton == result.skeleton {
         return Ok((original.clone(), result.clone(), SharedJoints { used: ours, missing: vec![], extra: vec![], scale: 1.0 }));
     }
@@ -270,7 +269,7 @@ pub fn on_shared_joints(original: &Motion, result: &Motion) -> Result<(Motion, M
 /// than two samples, samples on different skeletons, or samples too short for the segment length.
 pub fn inter_sample_diversity(samples: &[Motion]) -> Option<f64> {
     let first = samples.first()?;
-    if samples.iter().any(|s| s.skeleton.joints.iter().map(|j| &j.name).ne(first.skeleton.joints.iter().map(|j| &j.name))) {
+    if samples.iter().any(|s| joint_names(s) != joint_names(first)) {
         return None;
     }
     let feet = find_feet_in(first);
@@ -292,8 +291,7 @@ pub fn inter_sample_diversity(samples: &[Motion]) -> Option<f64> {
 /// results on another skeleton, or clips too short for the window. Coverage says how much is
 /// missing; this says which moves.
 pub fn uncovered(original: &Motion, results: &[Motion]) -> Option<Vec<(f64, f64)>> {
-    let names = |m: &Motion| m.skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>();
-    if results.is_empty() || results.iter().any(|r| names(r) != names(original)) {
+    if results.is_empty() || results.iter().any(|r| joint_names(r) != joint_names(original)) {
         return None;
     }
     let feet = find_feet_in(original);
@@ -325,6 +323,10 @@ pub fn ganimator_stride(fps: f64) -> usize {
         stride *= 2;
     }
     stride
+}
+
+fn joint_names(motion: &Motion) -> Vec<String> {
+    motion.skeleton.joints.iter().map(|j| j.name.clone()).collect()
 }
 
 fn at_working_rate(motion: &Motion) -> Motion {

@@ -36,11 +36,7 @@ pub struct PatchScores {
 
 /// Scores `result` against `original`, both `frames × channels`, row-major.
 pub fn patch_scores(original: &[f32], result: &[f32], channels: usize) -> PatchScores {
-    let (rows, cols) = (result.len() / channels.max(1), original.len() / channels.max(1));
-    let mut cost = squared_distances(result, original, channels);
-    for c in &mut cost {
-        *c = c.sqrt();
-    }
+    let (cost, rows, cols) = frame_costs(original, result, channels);
     let nearest = nearest_windows(&cost, rows, cols);
     let starts: Option<Vec<usize>> = nearest.as_ref().map(|n| n.iter().map(|&(start, _)| start).collect());
     PatchScores {
@@ -55,9 +51,7 @@ pub fn patch_scores(original: &[f32], result: &[f32], channels: usize) -> PatchS
 /// Local diversity over only the result windows that `kept` accepts for every frame they hold
 /// (e.g. windows clear of locked frames); `None` where no window is kept.
 pub fn local_diversity_where(original: &[f32], result: &[f32], channels: usize, kept: impl Fn(usize) -> bool) -> Option<f64> {
-    let (rows, cols) = (result.len() / channels.max(1), original.len() / channels.max(1));
-    let mut cost = squared_distances(result, original, channels);
-    cost.iter_mut().for_each(|c| *c = c.sqrt());
+    let (cost, rows, cols) = frame_costs(original, result, channels);
     let nearest = nearest_windows(&cost, rows, cols)?;
     let costs: Vec<f64> = nearest
         .iter()
@@ -82,10 +76,16 @@ fn coverage(cost: &[f32], rows: usize, cols: usize) -> Option<f64> {
 /// Whether each of the original's windows (GANimator's count, by start frame) shows up in the
 /// result, both `frames × channels`, row-major; `None` where a clip is too short for the window.
 pub fn covered_windows(original: &[f32], result: &[f32], channels: usize) -> Option<Vec<bool>> {
+    let (cost, rows, cols) = frame_costs(original, result, channels);
+    covered(&cost, rows, cols)
+}
+
+/// The `result × original` matrix of frame costs (L2 distances), with its rows and columns.
+fn frame_costs(original: &[f32], result: &[f32], channels: usize) -> (Vec<f32>, usize, usize) {
     let (rows, cols) = (result.len() / channels.max(1), original.len() / channels.max(1));
     let mut cost = squared_distances(result, original, channels);
     cost.iter_mut().for_each(|c| *c = c.sqrt());
-    covered(&cost, rows, cols)
+    (cost, rows, cols)
 }
 
 fn covered(cost: &[f32], rows: usize, cols: usize) -> Option<Vec<bool>> {
