@@ -313,6 +313,11 @@ fn model_dirs(dir: &Path) -> Vec<PathBuf> {
     entries(dir, Path::is_dir)
 }
 
+/// A `key=1` or `key=true` switch.
+fn flag(value: &str) -> bool {
+    value == "1" || value == "true"
+}
+
 fn configure(config: &mut Config, key: &str, value: &str) {
     let number = |v: &str| v.parse::<f64>().unwrap_or_else(|_| panic!("{key}={v}: not a number"));
     match key {
@@ -321,7 +326,7 @@ fn configure(config: &mut Config, key: &str, value: &str) {
         "iterations" => config.iterations = number(value) as usize,
         "coarse" => config.coarse_emphasis = number(value) as f32,
         "critic" => config.critic_steps = number(value) as usize,
-        "fresh" => config.fresh_fakes = value == "1" || value == "true",
+        "fresh" => config.fresh_fakes = flag(value),
         "replay" => config.replay = number(value) as usize,
         "pool" => config.pool = number(value) as usize,
         "lr" => config.learning_rate = number(value),
@@ -371,7 +376,7 @@ fn main() {
             "jobs" => jobs = value.parse().unwrap(),
             "save" => setup.save = Some(PathBuf::from(value)),
             "load" => setup.load = Some(PathBuf::from(value)),
-            "trace" => setup.trace = value == "1" || value == "true",
+            "trace" => setup.trace = flag(value),
             "post" => {
                 setup.post = match value {
                     "both" => (true, true),
