@@ -57,6 +57,9 @@ pub struct Ground {
     /// The longest a foot of the clip stays off the floor, in seconds: a longer gap between two
     /// plants of a result is not a step, and is left alone.
     longest_swing: f64,
+    /// Half the median time a foot of the clip stays off the floor, in seconds: a shorter gap
+    /// between two plants of a result is not a step ([`close_short_gaps`]).
+    half_swing: f64,
 }
 
 impl Ground {
@@ -66,7 +69,7 @@ impl Ground {
         let positions = clip.world_positions();
         let floors = floor_heights(&positions, n, feet, up);
         let frames = clip.frames();
-        let mut longest = 0usize;
+        let mut swings = Vec::new();
         let swing_peaks = feet
             .iter()
             .zip(&floors)
@@ -90,7 +93,7 @@ impl Ground {
                     while t < frames && !low(t) {
                         t += 1;
                     }
-                    longest = longest.max(t - start);
+                    swings.push(t - start);
                     peaks.push((start..t).map(lift).fold(0.0, f32::max) * height);
                 }
                 peaks.sort_by(f32::total_cmp);
@@ -98,7 +101,11 @@ impl Ground {
                 if skims || peaks.is_empty() { 0.0 } else { peaks[peaks.len() / 2] }
             })
             .collect();
-        Ground { up, floors, swing_peaks, longest_swing: longest as f64 * clip.frame_time }
+        swings.sort_unstable();
+        let seconds = |frames: usize| frames as f64 * clip.frame_time;
+        let longest_swing = seconds(swings.last().copied().unwrap_or(0));
+        let half_swing = seconds(swings.get(swings.len() / 2).copied().unwrap_or(0)) / 2.0;
+        Ground { up, floors, swing_peaks, longest_swing, half_swing }
     }
 }
 
@@ -116,7 +123,29 @@ pub fn held_contacts(motion: &Motion, feet: &[usize], labels: &[bool], ground: &
     let near = standing(motion, feet, &raised, ground.up, LABEL_SPEED_SLACK * speed);
     let stands = standing(motion, feet, &ground.floors, ground.up, speed);
     let lifted = |i: usize| ground.swing_peaks[i % feet.len()] > 0.0;
-    (0..labels.len()).map(|i| (labels[i] && (near[i] || !lifted(i))) || stands[i]).collect()
+    let mut held: Vec<bool> = (0..labels.len()).map(|i| (labels[i] && (near[i] || !lifted(i))) || stands[i]).collect();
+    let half_swing = (ground.half_swing / motion.frame_time).round() as usize;
+    close_short_gaps(&mut held, feet.len(), half_swing.min(blend_frames(motion)));
+    held
+}
+
+/// Fills each foot's gaps of under `shortest` frames between two holds of `held` (row-major,
+/// `columns` feet): a foot up for a frame or two is not a step, and the two plants' blends,
+/// overlapping in the gap, moved it from one plant's place to the other's as fast as the gap
+/// (a jump's landing: 2.6 units in two frames at 120 fps, a jerk 75× the clip's).
+fn close_short_gaps(held: &mut [bool], columns: usize, shortest: usize) {
+    for foot in 0..columns {
+        let mut last_held: Option<usize> = None;
+        for t in 0..held.len() / columns {
+            if !held[t * columns + foot] {
+                continue;
+            }
+            if let Some(last) = last_held.filter(|&last| t - last > 1 && t - last - 1 < shortest) {
+                (last + 1..t).for_each(|gap| held[gap * columns + foot] = true);
+            }
+            last_held = Some(t);
+        }
+    }
 }
 
 /// Fixes `motion` in place. `contacts` is `frames × feet.len()`, row-major; each foot must have
@@ -180,7 +209,8 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
                 .fold(0.0, f32::max);
             targets[t] = Some((desired, ankle_world));
         }
-        let lifts = smoothed_lifts(&lifts, (LIFT_SMOOTHING / motion.frame_time).round().max(1.0) as usize);
+        let free: Vec<bool> = plants[0].iter().map(|p| p.is_none_or(|p| p.weight < 1.0)).collect();
+        let lifts = smoothed_lifts(&lifts, &free, (LIFT_SMOOTHING / motion.frame_time).round().max(1.0) as usize);
         for t in 0..frames {
             let Some((mut desired, ankle_world)) = targets[t] else { continue };
             let at = |j: usize| t * n + j;
@@ -197,11 +227,22 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
     }
 }
 
-/// `lifts` (per frame, how far a leg is raised) averaged twice over `radius` frames each side, and
-/// never below the frame's own. Raw, the lift kinks wherever the arch meets the foot's own path,
-/// and the whole leg jerks with it; the arch is low next to a plant, so little reaches into one.
-fn smoothed_lifts(lifts: &[f32], radius: usize) -> Vec<f32> {
-    box_blur(&box_blur(lifts, radius), radius).into_iter().zip(lifts).map(|(smooth, &raw)| smooth.max(raw)).collect()
+/// `lifts` (per frame, how far a leg is raised) eased in and out over `radius` frames each side,
+/// and never below the frame's own. Raw, the lift kinks wherever the arch meets the foot's own
+/// path, and steps where a swing starts with a toe below its floor (a jump's push-off: 0.64 of
+/// a 3-unit foot in one frame, the knee 15° to 28°). So each lift first reaches out to its
+/// `free` neighbours (the ankle not fully planted) along a smoothstep ramp, and the blur then
+/// rounds the ramps' kinks (reaching `2 × radius` frames into a plant, as little as it lifts there).
+fn smoothed_lifts(lifts: &[f32], free: &[bool], radius: usize) -> Vec<f32> {
+    let reach = 2 * radius;
+    let envelope: Vec<f32> = (0..lifts.len())
+        .map(|t| {
+            let near = t.saturating_sub(reach)..(t + reach + 1).min(lifts.len());
+            let ramp = |s: usize| smoothstep(1.0 - s.abs_diff(t) as f32 / (reach + 1) as f32);
+            near.filter(|_| free[t]).map(|s| lifts[s] * ramp(s)).fold(lifts[t], f32::max)
+        })
+        .collect();
+    box_blur(&box_blur(&envelope, radius), radius).into_iter().zip(lifts).map(|(smooth, &raw)| smooth.max(raw)).collect()
 }
 
 /// Per foot of `leg` (in its order) and frame, the least height it may have: within each gap
@@ -617,6 +658,30 @@ mod tests {
             eprintln!("{kind:?} leg {leg:?}, its toe labelled down throughout: skate {trusted:.2e} -> {checked:.2e} heights/s");
             assert!(checked < 0.25 * trusted, "{kind:?} leg {leg:?}: {trusted} -> {checked}");
         }
+    }
+
+    #[test]
+    fn a_gap_shorter_than_a_step_is_held_and_a_step_is_not() {
+        // One foot (a column of two): held, up 2 frames, held, up 6, held; the other never held.
+        let on = [1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1];
+        let mut held: Vec<bool> = on.iter().flat_map(|&on| [on == 1, false]).collect();
+        close_short_gaps(&mut held, 2, 5);
+        let first: Vec<u8> = held.iter().step_by(2).map(|&h| h as u8).collect();
+        assert_eq!(first, [1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 1]);
+        assert!(held.iter().skip(1).step_by(2).all(|&h| !h));
+    }
+
+    #[test]
+    fn a_lift_that_starts_at_full_height_is_ramped_in_outside_the_plant() {
+        // Planted for 10 frames, then free; the lift steps from 0 to 1 at frame 12.
+        let lifts: Vec<f32> = (0..30).map(|t| if t >= 12 { 1.0 } else { 0.0 }).collect();
+        let free: Vec<bool> = (0..30).map(|t| t >= 10).collect();
+        let smooth = smoothed_lifts(&lifts, &free, 2);
+        // The blur reaches 4 frames into the plant, the ramp none.
+        assert!(smooth[..6].iter().all(|&l| l == 0.0), "the ramp reached into the plant: {smooth:?}");
+        assert!(smooth.iter().zip(&lifts).all(|(s, l)| s >= l), "the lift fell below the frame's own");
+        let steepest = smooth.windows(2).map(|w| w[1] - w[0]).fold(0.0, f32::max);
+        assert!(steepest < 0.35, "the lift still steps by {steepest} in a frame: {smooth:?}");
     }
 
     #[test]
