@@ -105,17 +105,20 @@ impl Config {
     /// The measured defaults (`cargo bench --bench quality`; figures in the GAN issue's notes).
     /// `balanced` keeps the most diversity. `quality` trains as GANimator does where it differs
     /// (three critic steps on fresh fakes with a replay pool, z* drawn per channel, fresh coarser
-    /// samples, one scale for all rotations): about twice the time, more coverage, planted feet
-    /// and smoothness, less diversity.
+    /// samples): about twice the time, more coverage, less diversity. Both scale the rotations as
+    /// one: per channel, a near-still joint's noise was blown up to its own spread, and `balanced`
+    /// samples of the hop and the jump shook at 1.5 and 2.2 times the clip's jitter (now 1.0 and
+    /// 1.6). `fast` keeps per-channel scales: in 40 iterations shared ones fit the clips worse
+    /// (twice the walk's floor) and the jump trained again more often.
     pub fn preset(preset: Preset) -> Config {
         // Every level does the same work (coarse_emphasis 1): the coarsest, a fifth of the clip,
         // trains five times the finest's iterations. For the cost of 100 iterations at every
         // level it fits the clip far closer (the quality bench's `coarse=` key: floor, coverage).
-        let (hidden, iterations, coarse_emphasis, critic_steps) = match preset {
-            Preset::Fast => (vec![64, 128, 128], 40, 1.0, 1),
-            Preset::Balanced => (vec![64, 128, 128], 60, 1.0, 1),
-            Preset::Quality => (vec![64, 128, 128], 60, 1.0, 3),
-            Preset::Tiny => (vec![16, 16], 4, 0.0, 1),
+        let (hidden, iterations, coarse_emphasis, critic_steps, scaling) = match preset {
+            Preset::Fast => (vec![64, 128, 128], 40, 1.0, 1, Scaling::PerChannel),
+            Preset::Balanced => (vec![64, 128, 128], 60, 1.0, 1, Scaling::SharedRotations),
+            Preset::Quality => (vec![64, 128, 128], 60, 1.0, 3, Scaling::SharedRotations),
+            Preset::Tiny => (vec![16, 16], 4, 0.0, 1, Scaling::PerChannel),
         };
         let mut config = Config {
             hidden,
@@ -133,7 +136,7 @@ impl Config {
             replay: 0,
             pool: 16,
             reconstruction_noise: ReconstructionNoise::SampleLike,
-            scaling: Scaling::PerChannel,
+            scaling,
             check_every: 10,
             seed: 0,
             // Tiny models are rough by design: no check.
@@ -144,7 +147,6 @@ impl Config {
             config.replay = 50;
             config.pool = 0;
             config.reconstruction_noise = ReconstructionNoise::PerChannel;
-            config.scaling = Scaling::SharedRotations;
         }
         config
     }
