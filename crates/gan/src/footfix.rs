@@ -237,9 +237,12 @@ fn smoothed_lifts(lifts: &[f32], free: &[bool], radius: usize) -> Vec<f32> {
     let reach = 2 * radius;
     let envelope: Vec<f32> = (0..lifts.len())
         .map(|t| {
-            let near = t.saturating_sub(reach)..(t + reach + 1).min(lifts.len());
+            if !free[t] {
+                return lifts[t];
+            }
             let ramp = |s: usize| smoothstep(1.0 - s.abs_diff(t) as f32 / (reach + 1) as f32);
-            near.filter(|_| free[t]).map(|s| lifts[s] * ramp(s)).fold(lifts[t], f32::max)
+            let near = t.saturating_sub(reach)..(t + reach + 1).min(lifts.len());
+            near.map(|s| lifts[s] * ramp(s)).fold(lifts[t], f32::max)
         })
         .collect();
     box_blur(&box_blur(&envelope, radius), radius).into_iter().zip(lifts).map(|(smooth, &raw)| smooth.max(raw)).collect()
