@@ -33,7 +33,7 @@ mod common;
 
 use burn::prelude::Device;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, Scaling, Training};
-use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints, uncovered};
+use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints, spans_text, uncovered};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
 use std::path::{Path, PathBuf};
@@ -204,8 +204,7 @@ fn run_files(original: &Motion, dir: &Path) -> Run {
 /// Which stretches of the clip none of the 2× samples shows, as a note (none when all show up).
 fn uncovered_note(original: &Motion, samples: &[Motion]) -> Option<String> {
     let spans = uncovered(original, samples).filter(|spans| !spans.is_empty())?;
-    let spans: Vec<String> = spans.iter().map(|(a, b)| format!("{a:.2}–{b:.2} s")).collect();
-    Some(format!("no 2× sample shows {} of the clip", spans.join(", ")))
+    Some(format!("no 2× sample shows {} of the clip", spans_text(&spans)))
 }
 
 fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {

@@ -2,7 +2,9 @@
 //! different the results are from one another.
 
 use super::{ConstraintArgs, Failure, read_bvh};
-use motif_metrics::{ConstraintScores, Metrics, evaluate_shared, inter_sample_diversity, score_constraints, uncovered};
+use motif_metrics::{
+    ConstraintScores, Metrics, evaluate_shared, inter_sample_diversity, score_constraints, spans_text, uncovered,
+};
 use motif_motion::Motion;
 use std::path::{Path, PathBuf};
 
@@ -149,7 +151,6 @@ fn print_uncovered(original: &Motion, results: &[Motion]) {
     if spans.is_empty() {
         println!("\nevery stretch of the original shows up in a result");
     } else {
-        let spans: Vec<String> = spans.iter().map(|(a, b)| format!("{a:.2}–{b:.2} s")).collect();
-        println!("\nnot in any result: {} of the original", spans.join(", "));
+        println!("\nnot in any result: {} of the original", spans_text(&spans));
     }
 }

@@ -106,10 +106,9 @@ impl Config {
     /// `balanced` keeps the most diversity. `quality` trains as GANimator does where it differs
     /// (three critic steps on fresh fakes with a replay pool, z* drawn per channel, fresh coarser
     /// samples): about twice the time, more coverage, less diversity. Both scale the rotations as
-    /// one: per channel, a near-still joint's noise was blown up to its own spread, and `balanced`
-    /// samples of the hop and the jump shook at 1.5 and 2.2 times the clip's jitter (now 1.0 and
-    /// 1.6). `fast` keeps per-channel scales: in 40 iterations shared ones fit the clips worse
-    /// (twice the walk's floor) and the jump trained again more often.
+    /// one: per channel, a near-still joint's noise is blown up to its own spread and the samples
+    /// shake. `fast` keeps per-channel scales: in its 40 iterations shared ones fit the clips worse
+    /// and the pace check trains again more often (the bench's `scaling=` key).
     pub fn preset(preset: Preset) -> Config {
         // Every level does the same work (coarse_emphasis 1): the coarsest, a fifth of the clip,
         // trains five times the finest's iterations. For the cost of 100 iterations at every

@@ -19,9 +19,9 @@ const SOFTNESS: f32 = 0.005;
 /// How much faster than the slowest low foot, in skeleton heights per second, a foot's weight
 /// falls by e: of two feet on the floor, the one standing still bears the weight.
 const SLIP_SOFTNESS: f32 = 0.06;
-/// Seconds each side over which the root's correction is blurred (twice). A thirtieth of a
-/// second left the balanced jump's samples at 1.59 times the clip's jitter, a tenth 1.47; the
-/// feet slip a little more for it (skate ×orig 0.53 → 0.61), which the leg IK after this holds.
+/// Seconds each side over which the root's correction is blurred (twice). Shorter blurs left
+/// a jump's samples jerkier (the quality bench's jitter column); longer ones let the feet slip
+/// a little more, which the leg IK after this holds.
 const SMOOTHING: f64 = 3.0 / 30.0;
 
 /// Moves `motion`'s root so that feet near their `floors` (one per entry of `feet`, on the `up`

@@ -315,6 +315,11 @@ pub fn uncovered(original: &Motion, results: &[Motion]) -> Option<Vec<(f64, f64)
     Some(spans)
 }
 
+/// [`uncovered`]'s stretches as text: `1.07–2.27 s, 8.00–9.13 s`.
+pub fn spans_text(spans: &[(f64, f64)]) -> String {
+    spans.iter().map(|(a, b)| format!("{a:.2}–{b:.2} s")).collect::<Vec<_>>().join(", ")
+}
+
 /// GANimator's frame dropping: halve the rate while the result stays at or above about 30 fps
 /// (120 → 30, 100 → 50, 60 → 30, 30 stays).
 pub fn ganimator_stride(fps: f64) -> usize {
