@@ -1,0 +1,90 @@
+// Training speed in the browser against native: trains a preset on the page's demo clip (or
+// `clip=NAME` of ../shared/bvh) in Debian's Chromium on WebGPU (SwiftShader here, the machine's
+// GPU elsewhere) and on the CPU path (burn's CPU backend in wasm, one thread), then the same with
+// the native `motif` on one core, and prints each run's wall time and iterations/s per level, read
+// off the page's progress line.
+//
+//   node scripts/browser-bench.mjs [preset=fast] [clip=NAME] [devices=webgpu,cpu] [dist=dist]
+//
+// Needs a build in dist/ and the native `motif` (scripts/test-browser.sh build makes both).
+import { execFileSync } from 'node:child_process';
+import { join } from 'node:path';
+import { ROOT, SHARED_BVH, launch, openPage, servers } from '../tests/browser/common.mjs';
+
+const args = Object.fromEntries(process.argv.slice(2).map((a) => a.split('=')));
+const preset = args.preset ?? 'fast';
+const devices = (args.devices ?? 'webgpu,cpu').split(',');
+const clipPath = args.clip ? join(SHARED_BVH, args.clip) : join(ROOT, 'www/demo.bvh');
+
+/** Trains on one device; returns the device line, the wall seconds and each level's iterations/s. */
+async function inBrowser(srv, webgpu) {
+  const browser = await launch({ webgpu });
+  try {
+    const query = args.clip ? `?clip=${encodeURIComponent(`${srv.app}/bvh/${args.clip}`)}` : '';
+    const page = await openPage(browser, `${srv.app}/${query}`);
+    await page.selectOption('#preset', preset);
+    await page.waitForFunction(() => !document.querySelector('#train').disabled, null, { timeout: 120_000 });
+    const device = await page.textContent('#device');
+    // The progress line ("level 2 of 7, iteration 40 / 100, …"), sampled in the page so that
+    // the samples' times are the page's own.
+    await page.evaluate(() => {
+      window.__progress = [];
+      new MutationObserver(() => {
+        const text = document.querySelector('#progress-text')?.textContent;
+        const m = text?.match(/^level (\d+) of \d+, iteration (\d+) \/ (\d+)/);
+        if (m) window.__progress.push({ t: performance.now(), level: Number(m[1]), iteration: Number(m[2]), of: Number(m[3]) });
+      }).observe(document.body, { subtree: true, childList: true, characterData: true });
+    });
+    const start = await page.evaluate(() => performance.now());
+    await page.click('#train');
+    await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, {
+      timeout: 3_600_000,
+      polling: 500,
+    });
+    const end = await page.evaluate(() => performance.now());
+    const progress = await page.evaluate(() => window.__progress);
+    return { device, seconds: (end - start) / 1000, levels: rates(progress, end) };
+  } finally {
+    await browser.close();
+  }
+}
+
+/** Iterations/s of each level from its first progress reading to the next level's first (the
+ * last level's to `end`, so it includes the check of the samples and the first result). A
+ * retrain's readings, which start again at level 1, are left out. */
+function rates(progress, end) {
+  const firsts = [];
+  for (const p of progress) {
+    const last = firsts.at(-1);
+    if (last && p.level < last.level) break;
+    if (!last || p.level > last.level) firsts.push(p);
+  }
+  return firsts.map((first, k) => {
+    const until = firsts[k + 1]?.t ?? end;
+    return { level: first.level, rate: ((first.of - first.iteration) * 1000) / (until - first.t) };
+  });
+}
+
+function native() {
+  const target = process.env.CARGO_TARGET_DIR ?? join(ROOT, 'target');
+  const out = join(ROOT, 'test-artifacts', 'browser-bench.bvh');
+  const start = process.hrtime.bigint();
+  execFileSync('taskset', ['-c', '0', join(target, 'release', 'motif'), 'resize', clipPath, '--preset', preset, '--ratio', '1', '-o', out], {
+    stdio: 'ignore',
+  });
+  return Number(process.hrtime.bigint() - start) / 1e9;
+}
+
+const srv = await servers({ dist: join(ROOT, args.dist ?? 'dist') });
+try {
+  console.log(`preset ${preset}, clip ${clipPath}`);
+  const nativeSeconds = native();
+  console.log(`native motif resize, one core: ${nativeSeconds.toFixed(1)} s`);
+  for (const name of devices) {
+    const r = await inBrowser(srv, name === 'webgpu');
+    const perLevel = r.levels.map((l) => `${l.level}: ${l.rate.toFixed(1)}`).join(', ');
+    console.log(`${name} (${r.device}): ${r.seconds.toFixed(1)} s, ${(r.seconds / nativeSeconds).toFixed(2)}× native; it/s per level ${perLevel}`);
+  }
+} finally {
+  await srv.close();
+}
