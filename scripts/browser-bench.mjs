@@ -9,7 +9,7 @@
 // Needs a build in dist/ and the native `motif` (scripts/test-browser.sh build makes both).
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
-import { ROOT, SHARED_BVH, launch, openPage, servers } from '../tests/browser/common.mjs';
+import { ARTIFACTS, ROOT, SHARED_BVH, launch, motifBinary, openPage, servers, sharedClipLink } from '../tests/browser/common.mjs';
 
 const args = Object.fromEntries(process.argv.slice(2).map((a) => a.split('=')));
 const preset = args.preset ?? 'fast';
@@ -20,8 +20,7 @@ const clipPath = args.clip ? join(SHARED_BVH, args.clip) : join(ROOT, 'www/demo.
 async function inBrowser(srv, webgpu) {
   const browser = await launch({ webgpu });
   try {
-    const query = args.clip ? `?clip=${encodeURIComponent(`${srv.app}/bvh/${args.clip}`)}` : '';
-    const page = await openPage(browser, `${srv.app}/${query}`);
+    const page = await openPage(browser, args.clip ? sharedClipLink(srv, args.clip) : `${srv.app}/`);
     await page.selectOption('#preset', preset);
     await page.waitForFunction(() => !document.querySelector('#train').disabled, null, { timeout: 120_000 });
     const device = await page.textContent('#device');
@@ -66,10 +65,9 @@ function rates(progress, end) {
 }
 
 function native() {
-  const target = process.env.CARGO_TARGET_DIR ?? join(ROOT, 'target');
-  const out = join(ROOT, 'test-artifacts', 'browser-bench.bvh');
+  const out = join(ARTIFACTS, 'browser-bench.bvh');
   const start = process.hrtime.bigint();
-  execFileSync('taskset', ['-c', '0', join(target, 'release', 'motif'), 'resize', clipPath, '--preset', preset, '--ratio', '1', '-o', out], {
+  execFileSync('taskset', ['-c', '0', motifBinary(), 'resize', clipPath, '--preset', preset, '--ratio', '1', '-o', out], {
     stdio: 'ignore',
   });
   return Number(process.hrtime.bigint() - start) / 1e9;

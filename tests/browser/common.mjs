@@ -90,13 +90,18 @@ export async function screenshot(page, name) {
   await page.screenshot({ path: join(ARTIFACTS, `${name}.png`) });
 }
 
+/** The app's link that opens `name` of ../shared/bvh, as served by `servers()` (a ?clip= link). */
+export function sharedClipLink(srv, name) {
+  return `${srv.app}/?clip=${encodeURIComponent(`${srv.app}/bvh/${name}`)}`;
+}
+
 /** The servers, a WebGPU browser and a page on the shared clip from a ?clip= link (so results can
  * be shared), trained with the tiny preset at `frames`: `{ srv, browser, page }`. */
 export async function trainedOnSharedClip(frames) {
   const srv = await servers();
   const browser = await launch({ webgpu: true });
   try {
-    const page = await openPage(browser, `${srv.app}/?clip=${encodeURIComponent(`${srv.app}/bvh/${CLIP}`)}`);
+    const page = await openPage(browser, sharedClipLink(srv, CLIP));
     await page.waitForFunction((clip) => document.querySelector('#source').textContent.includes(clip), CLIP);
     await train(page, frames);
     return { srv, browser, page };
@@ -126,8 +131,7 @@ export function readShared(name) {
 
 /** Frame count of a BVH file according to `motif inspect` (the native reader). */
 export function inspectFrames(path) {
-  const target = process.env.CARGO_TARGET_DIR ?? join(ROOT, 'target');
-  const out = execFileSync(join(target, 'release', 'motif'), ['inspect', path], { encoding: 'utf8' });
+  const out = execFileSync(motifBinary(), ['inspect', path], { encoding: 'utf8' });
   const match = out.match(/^frames:\s*(\d+)/m);
   if (!match) throw new Error(`motif inspect printed no frame count:\n${out}`);
   return Number(match[1]);

@@ -4,7 +4,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { CLIP, download, generate, haveShared, launch, openPage, screenshot, servers, train } from './common.mjs';
+import { CLIP, download, generate, haveShared, launch, openPage, screenshot, servers, sharedClipLink, train } from './common.mjs';
 
 const skip = !haveShared && `../shared/bvh/${CLIP} absent: skipped`;
 let srv, browser, link;
@@ -12,7 +12,7 @@ before(async () => {
   if (skip) return;
   srv = await servers();
   browser = await launch({ webgpu: true });
-  link = `${srv.app}/?clip=${encodeURIComponent(`${srv.app}/bvh/${CLIP}`)}`;
+  link = sharedClipLink(srv, CLIP);
 });
 after(async () => { await browser?.close(); await srv?.close(); });
 
