@@ -19,19 +19,30 @@ after(async () => { await browser?.close(); await srv?.close(); });
 const state = (page, wanted) =>
   page.waitForFunction((s) => document.querySelector('#kept-model')?.dataset.state === s, wanted, { timeout: 30_000 });
 
+// The engine's worker, made to take 5 s longer to find its WebGPU adapter: what the page asks for
+// meanwhile must wait for the device, not fail.
+const slowAdapter = async (route) => {
+  const response = await route.fetch();
+  const delay = `const gpu = navigator.gpu, requestAdapter = gpu.requestAdapter.bind(gpu);
+gpu.requestAdapter = async (options) => { await new Promise((done) => setTimeout(done, 5000)); return requestAdapter(options); };
+`;
+  await route.fulfill({ response, body: delay + (await response.text()) });
+};
+
 async function openClip(url, options) {
   const page = await openPage(browser, url, options);
   await page.waitForFunction((clip) => document.querySelector('#source').textContent.includes(clip), CLIP);
   return page;
 }
 
-test('a trained model is offered again after a reload, and loads to the same result', { skip }, async () => {
+test('a trained model is offered again after a reload, and loads to the same result, even before the engine has its device', { skip }, async () => {
   const page = await openClip(link);
   await train(page, 90);
   await state(page, 'kept');
   await generate(page, 5);
   const first = await download(page, 'kept-first.bvh');
 
+  await page.route('**/worker.js', slowAdapter);
   await page.reload();
   await page.waitForFunction(() => window.motifReady !== undefined, null, { timeout: 60_000 });
   await state(page, 'offered');
@@ -40,6 +51,7 @@ test('a trained model is offered again after a reload, and loads to the same res
   await screenshot(page, 'kept-offered');
   await page.selectOption('#length-unit', 'frames');
   await page.fill('#length-value', '90');
+  assert.match(await page.textContent('#device'), /^Starting the engine/, 'the engine has no device yet');
   await page.click('#use-kept');
   await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, { timeout: 60_000 });
   assert.match(await page.textContent('#train-state'), /loaded from the last model kept in this browser/);

@@ -19,9 +19,9 @@ use wasm_bindgen::closure::Closure;
 use wasm_bindgen_futures::spawn_local;
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
 
-/// The device, or the `Start` requests waiting until it is found.
+/// The device, or the work waiting until it is found.
 enum Device {
-    Looking(Vec<Id>),
+    Looking(Vec<Box<dyn FnOnce(Compute)>>),
     Found(Compute),
 }
 
@@ -58,7 +58,7 @@ pub fn start() {
         let compute = compute::acquire().await;
         let found = std::mem::replace(&mut state.borrow_mut().device, Device::Found(compute.clone()));
         if let Device::Looking(waiting) = found {
-            waiting.into_iter().for_each(|id| answer(id, Reply::Device { label: compute.label.clone() }));
+            waiting.into_iter().for_each(|work| work(compute.clone()));
         }
     });
 }
@@ -97,25 +97,29 @@ fn comparable(original: Motion, frames: usize) -> Result<Motion, String> {
     Ok(original)
 }
 
-fn found(state: &Shared) -> Option<Compute> {
-    match &state.borrow().device {
-        Device::Found(compute) => Some(compute.clone()),
-        Device::Looking(_) => None,
-    }
+/// Runs `work` on the device once it is found. A request may come while the engine still looks
+/// for one: a model kept in the browser can be loaded, and asked for a result, at once.
+fn on_device<Work: Future<Output = ()> + 'static>(state: &Shared, work: impl FnOnce(Compute) -> Work + 'static) {
+    let run = move |compute| spawn_local(work(compute));
+    let found = match &mut state.borrow_mut().device {
+        Device::Found(compute) => compute.clone(),
+        Device::Looking(waiting) => return waiting.push(Box::new(run)),
+    };
+    run(found);
 }
 
-/// The model the request `made_by` made, and the device to run it on.
-fn held(state: &Shared, made_by: Id) -> Result<(Rc<TrainedModel>, Compute), String> {
-    let model = state.borrow().model.clone().filter(|(id, _)| *id == made_by);
-    match (model, found(state)) {
-        (Some((_, model)), Some(compute)) => Ok((model, compute)),
+/// The model the request `made_by` made.
+fn held(state: &Shared, made_by: Id) -> Result<Rc<TrainedModel>, String> {
+    match &state.borrow().model {
+        Some((id, model)) if *id == made_by => Ok(model.clone()),
         _ => Err("the engine no longer holds that model: train or load it again".into()),
     }
 }
 
 /// One result and its generation time in ms.
 async fn timed_generation(
-    (model, compute): &(Rc<TrainedModel>, Compute),
+    model: &TrainedModel,
+    compute: &Compute,
     frames: usize,
     seed: u64,
     structure: usize,
@@ -128,22 +132,17 @@ async fn timed_generation(
 
 fn handle(state: &Shared, id: Id, request: Request) {
     match request {
-        Request::Start => match &mut state.borrow_mut().device {
-            Device::Looking(waiting) => waiting.push(id),
-            Device::Found(compute) => answer(id, Reply::Device { label: compute.label.clone() }),
-        },
+        Request::Start => on_device(state, move |compute| async move { answer(id, Reply::Device { label: compute.label }) }),
         Request::Train { bvh, preset, feet } => {
-            let Some(compute) = found(state) else {
-                return fail(id, "the engine is still looking for a device".into());
-            };
             let motion = match clip(&bvh) {
                 Ok(motion) => motion,
                 Err(error) => return fail(id, error),
             };
             let cancel = Rc::new(Cell::new(false));
             state.borrow_mut().trainings.insert(id, cancel.clone());
-            let state = state.clone();
-            spawn_local(async move {
+            let shared = state.clone();
+            on_device(state, move |compute| async move {
+                let state = shared;
                 let report = |event| match event {
                     train::Event::Progress(status) => answer(id, Reply::Progress(Box::new(status))),
                     train::Event::Moved(cpu) => {
@@ -181,8 +180,8 @@ fn handle(state: &Shared, id: Id, request: Request) {
                     Looping::InPlace => Loop::InPlace,
                 }),
             };
-            spawn_local(async move {
-                match timed_generation(&model, frames, seed, structure, &constraints).await {
+            on_device(state, move |compute| async move {
+                match timed_generation(&model, &compute, frames, seed, structure, &constraints).await {
                     Ok((motion, millis)) => {
                         answer(id, Reply::Generated { bvh: bvh::write(&motion.to_bvh()), seed, structure, millis })
                     }
@@ -197,10 +196,10 @@ fn handle(state: &Shared, id: Id, request: Request) {
                 (Err(error), _) => return fail(id, error),
                 (_, Err(error)) => return fail(id, format!("the GAN's row: {error}")),
             };
-            spawn_local(async move {
+            on_device(state, move |compute| async move {
                 let gan = match gan {
                     Some((model, structure)) => {
-                        match timed_generation(&model, frames, seed, structure, &Constraints::default()).await {
+                        match timed_generation(&model, &compute, frames, seed, structure, &Constraints::default()).await {
                             Ok(generated) => Some(generated),
                             Err(error) => return fail(id, format!("the GAN's row: {error}")),
                         }
@@ -216,14 +215,14 @@ fn handle(state: &Shared, id: Id, request: Request) {
                 Ok(prepared) => prepared,
                 Err(message) => return fail(id, message),
             };
-            spawn_local(async move {
+            on_device(state, move |compute| async move {
                 let mut made = Vec::with_capacity(seeds.len());
                 for seed in seeds {
-                    let (motion, millis) = match timed_generation(&model, frames, seed, structure, &Constraints::default()).await
-                    {
-                        Ok(generated) => generated,
-                        Err(message) => return fail(id, format!("variation with seed {seed}: {message}")),
-                    };
+                    let (motion, millis) =
+                        match timed_generation(&model, &compute, frames, seed, structure, &Constraints::default()).await {
+                            Ok(generated) => generated,
+                            Err(message) => return fail(id, format!("variation with seed {seed}: {message}")),
+                        };
                     let metrics = motif_metrics::evaluate(&original, &motion).values();
                     made.push(Variation { bvh: bvh::write(&motion.to_bvh()), seed, millis, metrics });
                     // Other requests (a new clip, Compare) are read between variations.
@@ -233,11 +232,11 @@ fn handle(state: &Shared, id: Id, request: Request) {
             });
         }
         Request::Pyramid { model, seed } => {
-            let (model, compute) = match held(state, model) {
+            let model = match held(state, model) {
                 Ok(model) => model,
                 Err(message) => return fail(id, message),
             };
-            spawn_local(async move {
+            on_device(state, move |compute| async move {
                 let text = |motion: &Motion| bvh::write(&motion.to_bvh());
                 match model.pyramid(&compute, seed).await {
                     Ok(levels) => {
