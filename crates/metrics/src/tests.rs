@@ -123,6 +123,18 @@ fn values_round_trip() {
     assert_eq!(short.values(), [None, None, None, None, None, Some(0.5), Some(2.0), Some(1.0), Some(1.5)]);
 }
 
+/// The joint names of `motion` in another order that still lists every parent before its
+/// children: each joint's children last to first.
+fn branches_last_first(motion: &Motion) -> Vec<&str> {
+    let children = motion.skeleton.children();
+    let (mut order, mut stack) = (vec![], vec![0]);
+    while let Some(j) = stack.pop() {
+        order.push(motion.skeleton.joints[j].name.as_str());
+        stack.extend(&children[j]);
+    }
+    order
+}
+
 #[test]
 fn a_tool_that_drops_joints_and_rescales_is_scored_on_the_shared_ones() {
     let motion = synthetic_dance(300, 30.0, 0.0);
@@ -134,6 +146,11 @@ fn a_tool_that_drops_joints_and_rescales_is_scored_on_the_shared_ones() {
     // A copy on fewer joints and at another scale is still a copy.
     assert!(m.patch.global_diversity.unwrap() < 1e-6 && (m.speed_ratio - 1.0).abs() < 1e-4, "{m:?}");
     assert!(m.foot_skating < 1e-4, "{m:?}");
+    // Another tool may list the same joints in another order (GANimator puts the legs first).
+    let reordered = motion.restricted_to(&branches_last_first(&motion)).unwrap();
+    assert_ne!(joint_names(&reordered), joint_names(&motion));
+    let (m, shared) = evaluate_shared(&motion, &reordered).unwrap();
+    assert!(shared.missing.is_empty() && m.patch.global_diversity.unwrap() < 1e-6, "{m:?}");
     let (scaled, shared) = evaluate_shared(&motion, &motion.scaled(0.14)).unwrap();
     assert!(shared.missing.is_empty() && (shared.scale - 1.0 / 0.14).abs() < 1e-3, "{shared:?}");
     assert!((scaled.speed_ratio - 1.0).abs() < 1e-4, "the same names at another size: {scaled:?}");

@@ -5,12 +5,19 @@ use super::{Motion, Skeleton};
 use glam::{Quat, Vec3};
 
 impl Motion {
-    /// The motion on the joints named in `names` only (kept in this skeleton's order). Each kept
-    /// joint hangs from its nearest kept ancestor, and its local rotation and translation are
-    /// recomputed from world transforms, so every kept joint's world pose is unchanged.
+    /// The motion on the joints named in `names` only, in the order of `names` (names this
+    /// skeleton lacks are skipped), so that two skeletons restricted to the same names list their
+    /// joints alike. Each kept joint hangs from its nearest kept ancestor, which must come before
+    /// it, and its local rotation and translation are recomputed from world transforms, so every
+    /// kept joint's world pose is unchanged.
     pub fn restricted_to(&self, names: &[&str]) -> Result<Motion, String> {
         let joints = &self.skeleton.joints;
-        let keep: Vec<usize> = (0..joints.len()).filter(|&j| names.contains(&joints[j].name.as_str())).collect();
+        let mut keep: Vec<usize> = Vec::with_capacity(names.len());
+        for name in names {
+            if let Some(j) = joints.iter().position(|joint| joint.name == *name).filter(|j| !keep.contains(j)) {
+                keep.push(j);
+            }
+        }
         if keep.is_empty() {
             return Err("no joint is shared".into());
         }
@@ -30,6 +37,9 @@ impl Motion {
             }
             if parent.is_none() && n > 0 {
                 return Err(format!("joint {} has no shared ancestor: the shared joints are not one tree", joints[j].name));
+            }
+            if let Some(p) = parent.filter(|&p| new_index[p] > Some(n)) {
+                return Err(format!("joint {} is listed before its ancestor {}", joints[j].name, joints[p].name));
             }
             ancestors.push(parent);
             let mut joint = joints[j].clone();
@@ -126,6 +136,8 @@ mod tests {
         }
         assert!(full.restricted_to(&["Mid", "Nope"]).is_ok());
         assert!(full.restricted_to(&["Nope"]).is_err());
+        let error = full.restricted_to(&["Tip", "Root"]).unwrap_err();
+        assert_eq!(error, "joint Tip is listed before its ancestor Root");
     }
 
     #[test]
