@@ -2,12 +2,15 @@
 // `clip=NAME` of ../shared/bvh) in Debian's Chromium on WebGPU (SwiftShader here, the machine's
 // GPU elsewhere) and on the CPU path (burn's CPU backend in wasm, one thread), then the same with
 // the native `motif` on one core, and prints each run's wall time and iterations/s per level, read
-// off the page's progress line.
+// off the page's progress line. With `profile=1` it also samples the engine worker's CPU time
+// while it trains (V8's profiler, through the DevTools protocol), prints the functions that take
+// the most of it, and writes each device's profile to test-artifacts/ for DevTools to open.
 //
-//   node scripts/browser-bench.mjs [preset=fast] [clip=NAME] [devices=webgpu,cpu] [dist=dist]
+//   node scripts/browser-bench.mjs [preset=fast] [clip=NAME] [devices=webgpu,cpu] [dist=dist] [profile=1]
 //
 // Needs a build in dist/ and the native `motif` (scripts/test-browser.sh build makes both).
 import { execFileSync } from 'node:child_process';
+import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ARTIFACTS, ROOT, SHARED_BVH, launch, motifBinary, openPage, servers, sharedClipLink } from '../tests/browser/common.mjs';
 
@@ -34,6 +37,7 @@ async function inBrowser(srv, webgpu) {
         if (m) window.__progress.push({ t: performance.now(), level: Number(m[1]), iteration: Number(m[2]), of: Number(m[3]) });
       }).observe(document.body, { subtree: true, childList: true, characterData: true });
     });
+    const profiler = args.profile && (await workerProfiler(browser));
     const start = await page.evaluate(() => performance.now());
     await page.click('#train');
     await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, {
@@ -42,10 +46,51 @@ async function inBrowser(srv, webgpu) {
     });
     const end = await page.evaluate(() => performance.now());
     const progress = await page.evaluate(() => window.__progress);
-    return { device, seconds: (end - start) / 1000, levels: rates(progress, end) };
+    const profile = await profiler?.stop();
+    return { device, seconds: (end - start) / 1000, levels: rates(progress, end), profile };
   } finally {
     await browser.close();
   }
+}
+
+/** Starts V8's sampling profiler in the page's engine worker. Playwright gives no session for a
+ * dedicated worker, so its messages go through the browser's session (Target.sendMessageToTarget). */
+async function workerProfiler(browser) {
+  const cdp = await browser.newBrowserCDPSession();
+  const { targetInfos } = await cdp.send('Target.getTargets');
+  const worker = targetInfos.find((t) => t.type === 'worker' && t.url.endsWith('/worker.js'));
+  if (!worker) throw new Error('no engine worker to profile');
+  const { sessionId } = await cdp.send('Target.attachToTarget', { targetId: worker.targetId, flatten: false });
+  const answers = new Map();
+  cdp.on('Target.receivedMessageFromTarget', (event) => {
+    const message = JSON.parse(event.message);
+    answers.get(message.id)?.(message);
+  });
+  let last = 0;
+  const send = (method, params = {}) =>
+    new Promise((done, fail) => {
+      const id = ++last;
+      answers.set(id, (m) => (m.error ? fail(new Error(`${method}: ${m.error.message}`)) : done(m.result)));
+      cdp.send('Target.sendMessageToTarget', { sessionId, message: JSON.stringify({ id, method, params }) });
+    });
+  await send('Profiler.enable');
+  await send('Profiler.setSamplingInterval', { interval: 500 });
+  await send('Profiler.start');
+  return { stop: async () => (await send('Profiler.stop')).profile };
+}
+
+/** The functions with the most self time in a V8 CPU profile: [name, share of all samples]. */
+function heaviest(profile, count) {
+  const nodes = new Map(profile.nodes.map((n) => [n.id, n]));
+  const self = new Map();
+  let total = 0;
+  profile.samples.forEach((id, i) => {
+    const time = profile.timeDeltas[i + 1] ?? 0;
+    const name = nodes.get(id).callFrame.functionName || '(anonymous)';
+    self.set(name, (self.get(name) ?? 0) + time);
+    total += time;
+  });
+  return [...self].sort((a, b) => b[1] - a[1]).slice(0, count).map(([name, time]) => [name, time / total]);
 }
 
 /** Iterations/s of each level from its first progress reading to the next level's first (the
@@ -82,6 +127,13 @@ try {
     const r = await inBrowser(srv, name === 'webgpu');
     const perLevel = r.levels.map((l) => `${l.level}: ${l.rate.toFixed(1)}`).join(', ');
     console.log(`${name} (${r.device}): ${r.seconds.toFixed(1)} s, ${(r.seconds / nativeSeconds).toFixed(2)}× native; it/s per level ${perLevel}`);
+    if (r.profile) {
+      const path = join(ARTIFACTS, `browser-bench-${name}.cpuprofile`);
+      writeFileSync(path, JSON.stringify(r.profile));
+      console.log(`  the engine worker's self time (${path}):`);
+      // Rust symbols end in a hash (::h0123…); the name is enough.
+      heaviest(r.profile, 15).forEach(([fn, share]) => console.log(`  ${(100 * share).toFixed(1).padStart(5)} %  ${fn.replace(/::h[0-9a-f]{16}$/, '')}`));
+    }
   }
 } finally {
   await srv.close();
