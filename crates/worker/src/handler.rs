@@ -142,21 +142,20 @@ fn handle(state: &Shared, id: Id, request: Request) {
             state.borrow_mut().trainings.insert(id, cancel.clone());
             let shared = state.clone();
             on_device(state, move |compute| async move {
-                let state = shared;
                 let report = |event| match event {
                     train::Event::Progress(status) => answer(id, Reply::Progress(Box::new(status))),
                     train::Event::Moved(cpu) => {
                         answer(id, Reply::Moved { label: cpu.label.clone() });
-                        state.borrow_mut().device = Device::Found(cpu);
+                        shared.borrow_mut().device = Device::Found(cpu);
                     }
                 };
                 let outcome = train::run(&motion, (&preset, feet), &compute, &cancel, report).await;
-                state.borrow_mut().trainings.remove(&id);
+                shared.borrow_mut().trainings.remove(&id);
                 match outcome {
                     Ok(finished) => {
                         let (levels, bytes) = (finished.model.levels(), finished.model.to_bytes());
                         answer(id, Reply::Trained { levels, note: finished.note, bytes });
-                        state.borrow_mut().model = Some((id, Rc::new(finished.model)));
+                        shared.borrow_mut().model = Some((id, Rc::new(finished.model)));
                     }
                     Err(message) => fail(id, message),
                 }
