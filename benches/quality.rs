@@ -330,6 +330,7 @@ fn configure(config: &mut Config, key: &str, value: &str) {
         "pool" => config.pool = number(value) as usize,
         "lr" => config.learning_rate = number(value),
         "pace" => config.pace_limit = number(value),
+        "tempo" => config.keep_tempo = flag(value),
         "rec" => config.lambda_rec = number(value) as f32,
         "contact" => config.lambda_contact = number(value) as f32,
         "znoise" => {

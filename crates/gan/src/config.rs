@@ -61,6 +61,9 @@ pub enum Scaling {
 /// notes it prints when the check trains again).
 pub const PACE_LIMIT: f64 = 2.5;
 
+/// The mean joint speed, against the clip's, that samples may keep without a change of noise.
+pub const TEMPO_BAND: (f64, f64) = (0.9, 1.1);
+
 /// Everything that shapes training. `Config::preset` gives the measured defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
@@ -99,6 +102,10 @@ pub struct Config {
     /// A finished model whose samples move any joint more than this many times as fast as the clip
     /// is trained again from another seed ([`crate::training::Training`]); 0 switches the check off.
     pub pace_limit: f64,
+    /// Keep the tempo: where the kept model's samples move slower or faster than the clip (mean
+    /// joint speed outside [`TEMPO_BAND`]), generation's noise is scaled until they do not
+    /// ([`crate::training::Training`]).
+    pub keep_tempo: bool,
 }
 
 impl Config {
@@ -140,6 +147,7 @@ impl Config {
             seed: 0,
             // Tiny models are rough by design: no check.
             pace_limit: if preset == Preset::Tiny { 0.0 } else { PACE_LIMIT },
+            keep_tempo: preset != Preset::Tiny,
         };
         if preset == Preset::Quality {
             config.fresh_fakes = true;

@@ -64,6 +64,8 @@ pub struct Gan {
     pub hidden: Vec<usize>,
     /// Level lengths of the full pyramid (some may be untrained if training was stopped).
     pub lengths: Vec<usize>,
+    /// The spread of each level's noise: RMSE(real_k, up(real_{k-1})) as trained, times the
+    /// gain that keeps the tempo ([`crate::training`]) once training has ended.
     pub amplitudes: Vec<f32>,
     pub norm: Normalisation,
     /// Normalised original at the finest level, channel-major.

@@ -347,6 +347,14 @@ impl Model {
         working_frames(self.gan.frames(), self.features.template.frame_time, self.input_frame_time)
     }
 
+    /// The same model with the noise generation starts from `gain` times as strong, at every
+    /// level it can start at (training has ended: only generation reads the amplitudes).
+    pub fn with_noise_gain(&self, gain: f32) -> Model {
+        let mut model = self.clone();
+        model.gan.amplitudes.iter_mut().for_each(|a| *a *= gain);
+        model
+    }
+
     pub(crate) fn working_frames(&self, frames: usize) -> usize {
         working_frames(frames, self.input_frame_time, self.features.template.frame_time)
     }

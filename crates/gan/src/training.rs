@@ -1,9 +1,11 @@
 //! Training a prepared clip into a [`Model`], with a pace check at the end: a pyramid can come out
 //! with its legs running several times the clip's pace while the mean speed over all joints looks
 //! normal (a jump whose coarse levels diverged). The check samples the finished model and, where
-//! one joint runs too fast, trains again from another seed.
+//! one joint runs too fast, trains again from another seed. Then it keeps the tempo: the
+//! coarsest noise sets how much a sample moves, so where the kept model's samples move slower or
+//! faster than the clip, generation's noise is scaled until they keep its pace.
 
-use super::config::Config;
+use super::config::{Config, TEMPO_BAND};
 use super::motion_model::{GenerateOptions, Model, Prepared};
 use super::train::{Progress, TrainError, Trainer};
 use burn::prelude::*;
@@ -12,6 +14,9 @@ use burn::prelude::*;
 const MAX_RETRAINS: usize = 2;
 /// Samples the check draws, each twice the clip's length, straight from the network.
 const CHECK_SAMPLES: u64 = 2;
+/// The range of the noise gain that keeps the tempo: further out a sample's character changes,
+/// not only its pace (jitter and coverage in the quality bench's `tempo=` runs).
+const GAIN_RANGE: (f64, f64) = (0.5, 1.6);
 
 /// The training seed of retrain `k` (1, 2, …) of a training from `seed`: 2^32 apart, above any
 /// seed a person types, so a retrain of seed 1 is never seed 2's own training (with `seed + 1`,
@@ -30,6 +35,15 @@ pub struct Pace {
     pub ratio: f64,
 }
 
+/// What keeping the tempo did to the kept model.
+#[derive(Clone, Debug, PartialEq)]
+struct Tempo {
+    /// Its shipped samples' mean joint speed over the clip's, as trained.
+    speed: f64,
+    /// The factor on generation's noise that brings them into [`TEMPO_BAND`].
+    gain: f64,
+}
+
 /// One clip's training, advanced in chunks like [`Trainer`], that ends in a checked [`Model`].
 pub struct Training {
     prepared: Prepared,
@@ -40,12 +54,14 @@ pub struct Training {
     checked: Vec<(Model, Pace)>,
     /// The model kept, once the check passed or the retrains ran out.
     kept: Option<usize>,
+    /// Where the kept model's noise was scaled to keep the tempo.
+    tempo: Option<Tempo>,
 }
 
 impl Training {
     pub fn new(prepared: Prepared, config: Config, device: &Device) -> Result<Training, TrainError> {
         let trainer = Trainer::new(prepared.train_data(), config.clone(), device)?;
-        Ok(Training { prepared, config, device: device.clone(), trainer, checked: vec![], kept: None })
+        Ok(Training { prepared, config, device: device.clone(), trainer, checked: vec![], kept: None, tempo: None })
     }
 
     pub fn prepared(&self) -> &Prepared {
@@ -83,7 +99,12 @@ impl Training {
         let passed = self.config.pace_limit <= 0.0 || pace.ratio <= self.config.pace_limit;
         self.checked.push((model, pace));
         if passed || self.checked.len() > MAX_RETRAINS {
-            self.kept = if passed { Some(self.checked.len() - 1) } else { self.calmest() };
+            let kept = if passed { self.checked.len() - 1 } else { self.calmest().expect("a model was checked") };
+            if self.config.keep_tempo {
+                let model = &mut self.checked[kept].0;
+                self.tempo = keep_tempo(model, &self.device).await.map_err(TrainError::Device)?;
+            }
+            self.kept = Some(kept);
             return Ok(progress);
         }
         self.config.seed = retrain_seed(self.checked[0].1.seed, self.checked.len());
@@ -96,8 +117,19 @@ impl Training {
         Training { trainer: self.trainer.continue_on(device), device: device.clone(), ..self }
     }
 
-    /// What the pace check found on each training that failed it, and what was done, as sentences.
+    /// What the pace check found and did, then what keeping the tempo changed, as sentences.
     pub fn notes(&self) -> Vec<String> {
+        let tempo = self.tempo.iter().map(|t| {
+            format!(
+                "its samples moved at {:.2}× the clip's speed: their noise is scaled by {:.2} to keep its tempo",
+                t.speed, t.gain
+            )
+        });
+        self.pace_notes().into_iter().chain(tempo).collect()
+    }
+
+    /// What the pace check found on each training that failed it, and what was done, as sentences.
+    pub fn pace_notes(&self) -> Vec<String> {
         let limit = self.config.pace_limit;
         let last = self.checked.len().saturating_sub(1);
         let failed = self.checked.iter().enumerate().filter(|(_, (_, pace))| limit > 0.0 && pace.ratio > limit);
@@ -155,6 +187,41 @@ async fn pace(model: &Model, seed: u64, device: &Device) -> Result<Pace, String>
     Ok(Pace { seed, joint, ratio: fastest.1 })
 }
 
+/// Scales `model`'s generation noise so that its shipped samples' mean joint speed comes into
+/// [`TEMPO_BAND`], aiming halfway from the band's nearer edge to the clip's own speed. Speed grows
+/// with the noise but not in proportion: a first guess in proportion, then one secant step.
+async fn keep_tempo(model: &mut Model, device: &Device) -> Result<Option<Tempo>, String> {
+    let (low, high) = TEMPO_BAND;
+    let speed = speed_with_gain(model, 1.0, device).await?;
+    if (low..=high).contains(&speed) {
+        return Ok(None);
+    }
+    let target = (speed.clamp(low, high) + 1.0) / 2.0;
+    let within = |gain: f64| gain.clamp(GAIN_RANGE.0, GAIN_RANGE.1);
+    let first = within(target / speed);
+    let at_first = speed_with_gain(model, first, device).await?;
+    let gain = match at_first - speed {
+        rise if rise.abs() > 1e-6 => within(1.0 + (target - speed) * (first - 1.0) / rise),
+        _ => first,
+    };
+    *model = model.with_noise_gain(gain as f32);
+    Ok(Some(Tempo { speed, gain }))
+}
+
+/// The mean joint speed of [`CHECK_SAMPLES`] samples of `model` as shipped (post-processed, at
+/// twice the clip's length) over the clip's, with generation's noise times `gain`.
+async fn speed_with_gain(model: &Model, gain: f64, device: &Device) -> Result<f64, String> {
+    let scaled = model.with_noise_gain(gain as f32);
+    let features = &model.features;
+    let clip = features.decode(&features.data, features.frames);
+    let mut total = 0.0;
+    for sample in 0..CHECK_SAMPLES {
+        let options = GenerateOptions { seed: sample, ..Default::default() };
+        total += motif_metrics::speed_ratio(&clip, &scaled.generate_async(device, 2 * model.input_frames(), &options).await?);
+    }
+    Ok(total / CHECK_SAMPLES as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -173,6 +240,21 @@ mod tests {
         }
         let paces = training.checked.iter().map(|(_, pace)| pace.clone()).collect();
         (paces, training.notes(), training.finish().unwrap())
+    }
+
+    #[test]
+    fn a_model_slower_than_the_clip_gets_stronger_noise_and_moves_nearer_its_tempo() {
+        let (_, _, trained) = trained(0.0);
+        let device = Device::flex();
+        // Weaker noise makes the samples move less: a model that lost the clip's tempo.
+        let mut slow = trained.with_noise_gain(0.6);
+        let before = pollster::block_on(speed_with_gain(&slow, 1.0, &device)).unwrap();
+        assert!(before < TEMPO_BAND.0, "the weakened model's samples move at {before}");
+        let tempo = pollster::block_on(keep_tempo(&mut slow, &device)).unwrap().expect("out of the band");
+        assert_eq!(tempo.speed, before);
+        assert!(tempo.gain > 1.0 && tempo.gain <= GAIN_RANGE.1, "{tempo:?}");
+        let after = pollster::block_on(speed_with_gain(&slow, 1.0, &device)).unwrap();
+        assert!((after - 1.0).abs() < (before - 1.0).abs(), "speed {before} became {after}");
     }
 
     #[test]

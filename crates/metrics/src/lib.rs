@@ -150,9 +150,21 @@ pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
         patch: patch_scores(&a, &b, channels),
         foot_skating: planted_skate(original, &p, result, &q, &feet),
         jitter: kinematic::mean_jerk(&q, joints, result.frame_time) / height,
-        speed_ratio: if speed > 0.0 { kinematic::mean_joint_speed(&q, joints, result.frame_time) / speed } else { 1.0 },
+        speed_ratio: ratio_of_speeds(speed, kinematic::mean_joint_speed(&q, joints, result.frame_time)),
         root_drift: extent(&q) / extent(&p),
     }
+}
+
+/// `result`'s mean joint speed over `original`'s (same skeleton): [`Metrics::speed_ratio`] alone.
+pub fn speed_ratio(original: &Motion, result: &Motion) -> f64 {
+    let joints = original.skeleton.len();
+    let speed = |m: &Motion| kinematic::mean_joint_speed(&m.world_positions(), joints, m.frame_time);
+    ratio_of_speeds(speed(original), speed(result))
+}
+
+/// 1 for an original that does not move: nothing to keep the tempo of.
+fn ratio_of_speeds(original: f64, result: f64) -> f64 {
+    if original > 0.0 { result / original } else { 1.0 }
 }
 
 /// Joints that move slower than this share of the original's mean joint speed are left out of

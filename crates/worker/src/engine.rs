@@ -50,7 +50,7 @@ impl TrainingRun {
             fraction: p.fraction,
             eta_s: p.eta_s,
             loss,
-            retraining: self.training.notes().pop(),
+            retraining: self.training.pace_notes().pop(),
             done: p.done,
         })
     }
@@ -79,7 +79,8 @@ impl TrainingRun {
         self.training.has_finished_model()
     }
 
-    /// What the pace check did (a retrain from another seed), as sentences for the page.
+    /// What the pace check did (a retrain from another seed) and keeping the tempo, as sentences
+    /// for the page.
     pub fn notes(&self) -> Vec<String> {
         self.training.notes()
     }
