@@ -9,6 +9,7 @@ use super::config::{Config, TEMPO_BAND};
 use super::motion_model::{GenerateOptions, Model, Prepared};
 use super::train::{Progress, TrainError, Trainer};
 use burn::prelude::*;
+use motif_motion::Motion;
 
 /// Trainings after the first, when the pace check fails.
 const MAX_RETRAINS: usize = 2;
@@ -36,7 +37,7 @@ pub struct Pace {
 }
 
 /// What keeping the tempo did to the kept model.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug)]
 struct Tempo {
     /// Its shipped samples' mean joint speed over the clip's, as trained.
     speed: f64,
@@ -99,7 +100,8 @@ impl Training {
         let passed = self.config.pace_limit <= 0.0 || pace.ratio <= self.config.pace_limit;
         self.checked.push((model, pace));
         if passed || self.checked.len() > MAX_RETRAINS {
-            let kept = if passed { self.checked.len() - 1 } else { self.calmest().expect("a model was checked") };
+            let last = self.checked.len() - 1;
+            let kept = if passed { last } else { self.calmest().unwrap_or(last) };
             if self.config.keep_tempo {
                 let model = &mut self.checked[kept].0;
                 self.tempo = keep_tempo(model, &self.device).await.map_err(TrainError::Device)?;
@@ -192,14 +194,16 @@ async fn pace(model: &Model, seed: u64, device: &Device) -> Result<Pace, String>
 /// with the noise but not in proportion: a first guess in proportion, then one secant step.
 async fn keep_tempo(model: &mut Model, device: &Device) -> Result<Option<Tempo>, String> {
     let (low, high) = TEMPO_BAND;
-    let speed = speed_with_gain(model, 1.0, device).await?;
+    let features = &model.features;
+    let clip = features.decode(&features.data, features.frames);
+    let speed = speed_with_gain(model, &clip, 1.0, device).await?;
     if (low..=high).contains(&speed) {
         return Ok(None);
     }
     let target = (speed.clamp(low, high) + 1.0) / 2.0;
     let within = |gain: f64| gain.clamp(GAIN_RANGE.0, GAIN_RANGE.1);
     let first = within(target / speed);
-    let at_first = speed_with_gain(model, first, device).await?;
+    let at_first = speed_with_gain(model, &clip, first, device).await?;
     let gain = match at_first - speed {
         rise if rise.abs() > 1e-6 => within(1.0 + (target - speed) * (first - 1.0) / rise),
         _ => first,
@@ -209,15 +213,13 @@ async fn keep_tempo(model: &mut Model, device: &Device) -> Result<Option<Tempo>,
 }
 
 /// The mean joint speed of [`CHECK_SAMPLES`] samples of `model` as shipped (post-processed, at
-/// twice the clip's length) over the clip's, with generation's noise times `gain`.
-async fn speed_with_gain(model: &Model, gain: f64, device: &Device) -> Result<f64, String> {
+/// twice the clip's length) over `clip`'s, with generation's noise times `gain`.
+async fn speed_with_gain(model: &Model, clip: &Motion, gain: f64, device: &Device) -> Result<f64, String> {
     let scaled = model.with_noise_gain(gain as f32);
-    let features = &model.features;
-    let clip = features.decode(&features.data, features.frames);
     let mut total = 0.0;
     for sample in 0..CHECK_SAMPLES {
         let options = GenerateOptions { seed: sample, ..Default::default() };
-        total += motif_metrics::speed_ratio(&clip, &scaled.generate_async(device, 2 * model.input_frames(), &options).await?);
+        total += motif_metrics::speed_ratio(clip, &scaled.generate_async(device, 2 * model.input_frames(), &options).await?);
     }
     Ok(total / CHECK_SAMPLES as f64)
 }
@@ -248,12 +250,13 @@ mod tests {
         let device = Device::flex();
         // Weaker noise makes the samples move less: a model that lost the clip's tempo.
         let mut slow = trained.with_noise_gain(0.6);
-        let before = pollster::block_on(speed_with_gain(&slow, 1.0, &device)).unwrap();
+        let clip = slow.features.decode(&slow.features.data, slow.features.frames);
+        let before = pollster::block_on(speed_with_gain(&slow, &clip, 1.0, &device)).unwrap();
         assert!(before < TEMPO_BAND.0, "the weakened model's samples move at {before}");
         let tempo = pollster::block_on(keep_tempo(&mut slow, &device)).unwrap().expect("out of the band");
         assert_eq!(tempo.speed, before);
         assert!(tempo.gain > 1.0 && tempo.gain <= GAIN_RANGE.1, "{tempo:?}");
-        let after = pollster::block_on(speed_with_gain(&slow, 1.0, &device)).unwrap();
+        let after = pollster::block_on(speed_with_gain(&slow, &clip, 1.0, &device)).unwrap();
         assert!((after - 1.0).abs() < (before - 1.0).abs(), "speed {before} became {after}");
     }
 
