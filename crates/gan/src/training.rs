@@ -174,13 +174,9 @@ impl Training {
 /// The fastest joint over [`CHECK_SAMPLES`] samples of `model` at twice the clip's length, against
 /// the clip as trained on (at the working rate).
 async fn pace(model: &Model, seed: u64, device: &Device) -> Result<Pace, String> {
-    let features = &model.features;
-    let clip = features.decode(&features.data, features.frames);
-    let frames = 2 * model.input_frames();
+    let clip = trained_clip(model);
     let mut fastest = (0, 0.0f64);
-    for sample in 0..CHECK_SAMPLES {
-        let options = GenerateOptions { seed: sample, drift_control: false, foot_fix: false, ..Default::default() };
-        let motion = model.generate_async(device, frames, &options).await?;
+    for motion in check_samples(model, false, device).await? {
         if let Some((joint, ratio)) = motif_metrics::fastest_joint(&clip, &motion).filter(|f| f.1 > fastest.1) {
             fastest = (joint, ratio);
         }
@@ -194,8 +190,7 @@ async fn pace(model: &Model, seed: u64, device: &Device) -> Result<Pace, String>
 /// with the noise but not in proportion: a first guess in proportion, then one secant step.
 async fn keep_tempo(model: &mut Model, device: &Device) -> Result<Option<Tempo>, String> {
     let (low, high) = TEMPO_BAND;
-    let features = &model.features;
-    let clip = features.decode(&features.data, features.frames);
+    let clip = trained_clip(model);
     let speed = speed_with_gain(model, &clip, 1.0, device).await?;
     if (low..=high).contains(&speed) {
         return Ok(None);
@@ -215,13 +210,24 @@ async fn keep_tempo(model: &mut Model, device: &Device) -> Result<Option<Tempo>,
 /// The mean joint speed of [`CHECK_SAMPLES`] samples of `model` as shipped (post-processed, at
 /// twice the clip's length) over `clip`'s, with generation's noise times `gain`.
 async fn speed_with_gain(model: &Model, clip: &Motion, gain: f64, device: &Device) -> Result<f64, String> {
-    let scaled = model.with_noise_gain(gain as f32);
-    let mut total = 0.0;
-    for sample in 0..CHECK_SAMPLES {
-        let options = GenerateOptions { seed: sample, ..Default::default() };
-        total += motif_metrics::speed_ratio(clip, &scaled.generate_async(device, 2 * model.input_frames(), &options).await?);
+    let samples = check_samples(&model.with_noise_gain(gain as f32), true, device).await?;
+    Ok(samples.iter().map(|motion| motif_metrics::speed_ratio(clip, motion)).sum::<f64>() / CHECK_SAMPLES as f64)
+}
+
+/// The clip as trained on, at the working rate: what the checks compare samples with.
+fn trained_clip(model: &Model) -> Motion {
+    model.features.decode(&model.features.data, model.features.frames)
+}
+
+/// [`CHECK_SAMPLES`] samples of `model` at twice the clip's length (seeds 0, 1, …), `shipped`
+/// (drift control and foot fix) or straight from the network.
+async fn check_samples(model: &Model, shipped: bool, device: &Device) -> Result<Vec<Motion>, String> {
+    let mut samples = Vec::with_capacity(CHECK_SAMPLES as usize);
+    for seed in 0..CHECK_SAMPLES {
+        let options = GenerateOptions { seed, drift_control: shipped, foot_fix: shipped, ..Default::default() };
+        samples.push(model.generate_async(device, 2 * model.input_frames(), &options).await?);
     }
-    Ok(total / CHECK_SAMPLES as f64)
+    Ok(samples)
 }
 
 #[cfg(test)]
@@ -250,7 +256,7 @@ mod tests {
         let device = Device::flex();
         // Weaker noise makes the samples move less: a model that lost the clip's tempo.
         let mut slow = trained.with_noise_gain(0.6);
-        let clip = slow.features.decode(&slow.features.data, slow.features.frames);
+        let clip = trained_clip(&slow);
         let before = pollster::block_on(speed_with_gain(&slow, &clip, 1.0, &device)).unwrap();
         assert!(before < TEMPO_BAND.0, "the weakened model's samples move at {before}");
         let tempo = pollster::block_on(keep_tempo(&mut slow, &device)).unwrap().expect("out of the band");
