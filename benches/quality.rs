@@ -1,7 +1,8 @@
 //! The GAN's quality table: does it make new motion, not copies? For every clip and training
 //! seed it trains on flex (one thread per job), then scores with `motif_metrics`:
 //! - the model's **noise floor**: its reconstruction of the clip from z*, scored as a result (a
-//!   perfect copy scores 0 diversity, so anything above the floor is what counts);
+//!   perfect copy scores 0 diversity, so anything above the floor is what counts; its coverage
+//!   tells a model that cannot fit the clip from one whose samples drop some of its moves);
 //! - `samples` random samples at 2× and 0.5× as shipped (drift control and foot fix on), and at
 //!   2× without them (what the post-processing changes);
 //! - inter-sample diversity between the 2× samples (0 = they copy each other), and, per model,
@@ -421,8 +422,9 @@ fn main() {
         }
     }
     type Column = (&'static str, fn(&Run) -> f64);
-    let columns: [Column; 24] = [
+    let columns: [Column; 25] = [
         ("training CPU s", |r| r.train_cpu_s),
+        ("floor coverage %", |r| r.floor.coverage * 100.0),
         ("floor global div.", |r| r.floor.global),
         ("floor local div.", |r| r.floor.local),
         ("floor jitter ×orig", |r| r.floor.jitter),
