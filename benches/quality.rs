@@ -23,9 +23,10 @@
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [trace=1] [key=value ...]`,
+//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [trace=1] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
-//! post-processing of the shipped samples (drift control, foot fix), `trace` notes where each
+//! post-processing of the shipped samples (drift control, foot fix), `ends` locks the clip's first
+//! and last SECONDS into the shipped samples' ends, `trace` notes where each
 //! level's losses ended; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, coarse (coarse_emphasis), lr, hidden=64,128,128, pace: the pace
 //! check's limit, 0 = off).
@@ -37,6 +38,7 @@ use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Reconstruction
 use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints, spans_text, uncovered};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
+use motif_motion::locks::{Constraints, Lock};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -251,6 +253,17 @@ struct Setup {
     post: (bool, bool),
     /// `trace=1`: each trained level's last losses against its noise amplitude, as notes.
     trace: bool,
+    /// `ends=SECONDS`: the shipped samples keep the clip's first and last SECONDS, locked where
+    /// they fall in proportion (the result's ends), as `motif resize --lock` does.
+    ends: Option<f64>,
+}
+
+/// The locks that keep `seconds` of each end of `original`.
+fn kept_ends(original: &Motion, seconds: f64) -> Constraints {
+    let frames = original.frames();
+    let len = ((seconds / original.frame_time).round() as usize).clamp(1, frames / 2);
+    let lock = |frames| Lock { frames, at: None };
+    Constraints { locks: vec![lock(0..len), lock(frames - len..frames)], looping: None }
 }
 
 /// The model for `name` and `config.seed`: trained (CPU seconds, the pace check's notes) or loaded.
@@ -294,7 +307,12 @@ fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
     let draw = |frames: usize, shipped: bool| -> Vec<Motion> {
         let (drift_control, foot_fix) = if shipped { setup.post } else { (false, false) };
         let options = |seed| GenerateOptions { seed, drift_control, foot_fix, ..Default::default() };
-        (0..setup.samples).map(|seed| model.generate(&device, frames, &options(seed)).unwrap()).collect()
+        let ends = setup.ends.filter(|_| shipped).map(|seconds| kept_ends(original, seconds));
+        let sample = |seed| match &ends {
+            Some(locks) => model.generate_constrained(&device, frames, &options(seed), original, locks),
+            None => model.generate(&device, frames, &options(seed)),
+        };
+        (0..setup.samples).map(|seed| sample(seed).unwrap()).collect()
     };
     let long = draw(frames(2.0), true);
     Run {
@@ -378,6 +396,7 @@ fn main() {
             "save" => setup.save = Some(PathBuf::from(value)),
             "load" => setup.load = Some(PathBuf::from(value)),
             "trace" => setup.trace = flag(value),
+            "ends" => setup.ends = Some(value.parse().unwrap_or_else(|_| panic!("ends={value}: not a number of seconds"))),
             "post" => {
                 setup.post = match value {
                     "both" => (true, true),
