@@ -260,10 +260,9 @@ struct Setup {
 
 /// The locks that keep `seconds` of each end of `original`.
 fn kept_ends(original: &Motion, seconds: f64) -> Constraints {
-    let frames = original.frames();
-    let len = ((seconds / original.frame_time).round() as usize).clamp(1, frames / 2);
-    let lock = |frames| Lock { frames, at: None };
-    Constraints { locks: vec![lock(0..len), lock(frames - len..frames)], looping: None }
+    let frames = (seconds / original.frame_time).round() as usize;
+    let ends = Lock::ends(original.frames(), frames).unwrap_or_else(|e| panic!("ends={seconds}: {e}"));
+    Constraints { locks: ends.into(), looping: None }
 }
 
 /// The model for `name` and `config.seed`: trained (CPU seconds, the pace check's notes) or loaded.

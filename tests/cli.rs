@@ -615,6 +615,26 @@ fn resize_with_locks_and_a_loop_keeps_them_and_eval_scores_the_seams() {
 }
 
 #[test]
+fn keep_ends_puts_the_clips_first_and_last_moments_at_the_results_ends() {
+    // The walk at 120 fps: half a second is 60 frames, so the 600-frame result opens on the clip's
+    // frames 0–59 and closes on its last 60 (result frames 540–599).
+    let Some(path) = motif_testdata::path("cmu_12_01_walk_pybvh.bvh") else { return };
+    let input = path.to_str().unwrap();
+    let out = scratch("walk-kept-ends.bvh");
+    let run =
+        motif(&["resize", input, "--frames", "600", "--method", "match", "--keep-ends", "0.5s", "-o", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let eval = motif(&["eval", input, out.to_str().unwrap(), "--keep-ends", "0.5s"]);
+    assert!(eval.status.success(), "{}", String::from_utf8_lossy(&eval.stderr));
+    let text = String::from_utf8(eval.stdout).unwrap();
+    for seam in ["out of lock  at frame 60 ", "into lock    at frame 540 "] {
+        assert!(text.contains(seam), "no {seam:?} in\n{text}");
+    }
+    let error: f64 = text.split("locked frames off by at most ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert!(error < 1e-4, "locked frames off by {error} rad");
+}
+
+#[test]
 fn bad_locks_are_one_line_errors() {
     let out = scratch("locks.bvh");
     let o = out.to_str().unwrap();
@@ -634,11 +654,18 @@ fn bad_locks_are_one_line_errors() {
         resize(&["--lock", "0:40", "--loop"]),
         "motif: a loop needs unlocked frames at the result's start or end to close over"
     );
+    assert_eq!(
+        resize(&["--keep-ends", "21"]),
+        "motif: --keep-ends: 21 frames at each end: at least 1 and at most half the clip's 40 frames"
+    );
+    assert!(resize(&["--keep-ends", "0"]).starts_with("motif: --keep-ends: 0 frames at each end"));
+    assert!(resize(&["--keep-ends", "5", "--loop"]).contains("cannot be used with"));
+    assert!(resize(&["--keep-ends", "1m"]).contains("\"1m\" is not a frame number or a time in seconds"));
     assert!(resize(&["--lock", "ten:20"]).contains("\"ten\" is not a frame number or a time in seconds"));
     assert!(resize(&["--lock", "10"]).contains("\"10\" is not START:END"));
     assert!(resize(&["--in-place"]).contains("--loop"));
     let line = refusal(&["resize", "{}", "--frames", "20", "--method", "gan", "--preset", "tiny", "--lock", "0:30", "-o", o]);
     assert_eq!(line, "motif: lock 0:30 (30 frames) is longer than the 20-frame result");
     let line = refusal(&["resize", "{}", "--frames", "40", "--method", "seam", "--loop", "-o", o]);
-    assert_eq!(line, "motif: --lock and --loop work with --method gan or match, not seam");
+    assert_eq!(line, "motif: --lock, --keep-ends and --loop work with --method gan or match, not seam");
 }

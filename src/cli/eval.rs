@@ -49,7 +49,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             print_joints(path, &original, result)?;
         }
     }
-    let constraints = args.constraints.resolve(&original);
+    let constraints = args.constraints.resolve(&original)?;
     let mut seams = Vec::new();
     if !constraints.is_empty() {
         for (path, _, result) in &results {

@@ -155,6 +155,11 @@ pub struct ConstraintArgs {
     /// at the proportionally matching time. Repeatable.
     #[arg(long = "lock", value_name = "START:END[@AT]", value_parser = parse_lock)]
     pub locks: Vec<LockSpec>,
+    /// Keep the clip's first and last DURATION (frames, or seconds with an `s` suffix: `1s`) at the
+    /// result's start and end: a move the clip shows only there (a stop, a closing pose) is one
+    /// that free generation drops.
+    #[arg(long, value_name = "DURATION", value_parser = Instant::parse, conflicts_with = "looping")]
+    pub keep_ends: Option<Instant>,
     /// Make the result loop: its last frame flows into its first (the root path tiles).
     #[arg(long = "loop")]
     pub looping: bool,
@@ -209,15 +214,19 @@ fn parse_lock(text: &str) -> Result<LockSpec, String> {
 
 impl ConstraintArgs {
     /// The locks in frames of `original` (and of the result for `@AT`), and the loop.
-    pub fn resolve(&self, original: &motif_motion::Motion) -> motif_motion::locks::Constraints {
+    pub fn resolve(&self, original: &motif_motion::Motion) -> Result<motif_motion::locks::Constraints, Failure> {
         use motif_motion::locks::{Constraints, Lock, Loop};
         let ft = original.frame_time;
-        let locks = self
+        let mut locks: Vec<Lock> = self
             .locks
             .iter()
             .map(|l| Lock { frames: l.start.frame(ft)..l.end.frame(ft), at: l.at.map(|a| a.frame(ft)) })
             .collect();
+        if let Some(ends) = self.keep_ends {
+            let ends = Lock::ends(original.frames(), ends.frame(ft)).map_err(|e| Failure(format!("motif: --keep-ends: {e}")))?;
+            locks.extend(ends);
+        }
         let looping = self.looping.then_some(if self.in_place { Loop::InPlace } else { Loop::Tile });
-        Constraints { locks, looping }
+        Ok(Constraints { locks, looping })
     }
 }

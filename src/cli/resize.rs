@@ -102,12 +102,15 @@ fn parse_preset(name: &str) -> Result<Preset, String> {
 pub fn run(args: Args) -> Result<(), Failure> {
     let motion = read_motion(&args.input)?;
     let frames = args.length.frames_for(&motion)?;
-    let constraints = args.constraints.resolve(&motion);
+    let constraints = args.constraints.resolve(&motion)?;
     if let ResizeMethod::Other(method) = args.method
         && method != Method::Match
         && !constraints.is_empty()
     {
-        return Err(Failure(format!("motif: --lock and --loop work with --method gan or match, not {}", method.name())));
+        return Err(Failure(format!(
+            "motif: --lock, --keep-ends and --loop work with --method gan or match, not {}",
+            method.name()
+        )));
     }
     if let Some(count) = args.variations {
         let count = count.unwrap_or(motif_protocol::variations::DEFAULT_COUNT);

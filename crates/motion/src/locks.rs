@@ -20,6 +20,19 @@ pub struct Lock {
     pub at: Option<usize>,
 }
 
+impl Lock {
+    /// The clip's first and last `frames` frames, each left at the result's matching end. A move
+    /// the clip shows only at an end (a stop, a held closing pose) has nothing before or after it
+    /// in the clip, so free generation never places it (`cargo bench --bench quality -- ends=1`).
+    pub fn ends(clip_frames: usize, frames: usize) -> Result<[Lock; 2], String> {
+        if frames == 0 || 2 * frames > clip_frames {
+            return Err(format!("{frames} frames at each end: at least 1 and at most half the clip's {clip_frames} frames"));
+        }
+        let lock = |frames| Lock { frames, at: None };
+        Ok([lock(0..frames), lock(clip_frames - frames..clip_frames)])
+    }
+}
+
 impl fmt::Display for Lock {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         write!(f, "{}:{}", self.frames.start, self.frames.end)?;

@@ -35,6 +35,18 @@ fn placement_is_proportional_and_bad_locks_are_named() {
 }
 
 #[test]
+fn kept_ends_land_on_the_results_ends() {
+    let ends = Lock::ends(100, 10).unwrap();
+    assert_eq!(ends, [lock(0..10), lock(90..100)]);
+    let placed = place(&ends, 100, 230).unwrap();
+    assert_eq!(placed.iter().map(|p| p.result()).collect::<Vec<_>>(), vec![0..10, 220..230]);
+    assert_eq!(Lock::ends(100, 50).unwrap(), [lock(0..50), lock(50..100)]);
+    let refusal = "51 frames at each end: at least 1 and at most half the clip's 100 frames";
+    assert_eq!(Lock::ends(100, 51).unwrap_err(), refusal);
+    assert!(Lock::ends(100, 0).is_err() && Lock::ends(1, 1).is_err());
+}
+
+#[test]
 fn pins_cover_the_level_frames_inside_them() {
     let pin = Placement { source: 10..20, at: 30 }.pin(0.5);
     assert_eq!((pin.source, pin.at, pin.span), (5.0, 15.0, 4.5));
