@@ -23,10 +23,10 @@
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [trace=1] [key=value ...]`,
+//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [trace=1] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
 //! post-processing of the shipped samples (drift control, foot fix), `ends` locks the clip's first
-//! and last SECONDS into the shipped samples' ends, `trace` notes where each
+//! and last SECONDS into the shipped samples' ends, `pick` ships the best of K draws by coverage, `trace` notes where each
 //! level's losses ended; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, coarse (coarse_emphasis), lr, hidden=64,128,128, pace: the pace
 //! check's limit, 0 = off).
@@ -256,6 +256,8 @@ struct Setup {
     /// `ends=SECONDS`: the shipped samples keep the clip's first and last SECONDS, locked where
     /// they fall in proportion (the result's ends), as `motif resize --lock` does.
     ends: Option<f64>,
+    /// `pick=K`: each shipped sample is the one of K draws that covers most of the clip.
+    pick: u64,
 }
 
 /// The locks that keep `seconds` of each end of `original`.
@@ -311,7 +313,13 @@ fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
             Some(locks) => model.generate_constrained(&device, frames, &options(seed), original, locks),
             None => model.generate(&device, frames, &options(seed)),
         };
-        (0..setup.samples).map(|seed| sample(seed).unwrap()).collect()
+        let pick = if shipped { setup.pick.max(1) } else { 1 };
+        let coverage = |m: &Motion| evaluate(original, m).patch.coverage.unwrap_or(0.0);
+        let best = |seed: u64| {
+            let draws = (seed * pick..(seed + 1) * pick).map(|s| sample(s).unwrap());
+            draws.max_by(|a, b| coverage(a).total_cmp(&coverage(b))).unwrap()
+        };
+        (0..setup.samples).map(best).collect()
     };
     let long = draw(frames(2.0), true);
     Run {
@@ -395,6 +403,7 @@ fn main() {
             "save" => setup.save = Some(PathBuf::from(value)),
             "load" => setup.load = Some(PathBuf::from(value)),
             "trace" => setup.trace = flag(value),
+            "pick" => setup.pick = value.parse().unwrap_or_else(|_| panic!("pick={value}: not a count")),
             "ends" => setup.ends = Some(value.parse().unwrap_or_else(|_| panic!("ends={value}: not a number of seconds"))),
             "post" => {
                 setup.post = match value {
