@@ -316,8 +316,11 @@ fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
         let pick = if shipped { setup.pick.max(1) } else { 1 };
         let coverage = |m: &Motion| evaluate(original, m).patch.coverage.unwrap_or(0.0);
         let best = |seed: u64| {
-            let draws = (seed * pick..(seed + 1) * pick).map(|s| sample(s).unwrap());
-            draws.max_by(|a, b| coverage(a).total_cmp(&coverage(b))).unwrap()
+            let mut draws = (seed * pick..(seed + 1) * pick).map(|s| sample(s).unwrap());
+            if pick == 1 {
+                return draws.next().unwrap();
+            }
+            draws.map(|m| (coverage(&m), m)).max_by(|a, b| a.0.total_cmp(&b.0)).unwrap().1
         };
         (0..setup.samples).map(best).collect()
     };
