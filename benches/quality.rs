@@ -254,7 +254,7 @@ struct Setup {
     /// `trace=1`: each trained level's last losses against its noise amplitude, as notes.
     trace: bool,
     /// `ends=SECONDS`: the shipped samples keep the clip's first and last SECONDS, locked where
-    /// they fall in proportion (the result's ends), as `motif resize --lock` does.
+    /// they fall in proportion (the result's ends), as `motif resize --keep-ends` does.
     ends: Option<f64>,
     /// `pick=K`: each shipped sample is the one of K draws that covers most of the clip.
     pick: u64,
