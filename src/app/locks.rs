@@ -31,29 +31,48 @@ pub struct Locks {
 
 pub enum Edit {
     Add(Range),
+    /// The clip's first and last [`KEPT_END`] seconds, each at the result's matching end (the
+    /// CLI's `--keep-ends`).
+    KeepEnds,
     Remove(usize),
     Loop(bool),
     InPlace(bool),
 }
 
+/// Seconds "Keep the ends" locks at each end (a quarter of a clip shorter than four): a move
+/// a clip shows only at an end, a final stop or a held closing pose, is one free generation drops.
+pub const KEPT_END: f64 = 1.0;
+
 impl Locks {
-    /// Applies `edit` for a clip `duration` seconds long.
+    /// Applies `edit` for a clip `duration` seconds long (its frames times the frame time: a
+    /// range's end is exclusive, so the last frame ends there).
     pub fn edit(&mut self, edit: Edit, duration: f64) {
         self.error = None;
         match edit {
-            Edit::Add(range) => match check(range, duration, &self.ranges) {
-                Ok(()) => {
-                    self.ranges.push(range);
-                    self.ranges.sort_by(|a, b| a.start.total_cmp(&b.start));
+            Edit::Add(range) => self.add(range, duration),
+            Edit::KeepEnds => {
+                let kept = KEPT_END.min(duration / 4.0);
+                self.add(Range { start: 0.0, end: kept, at: None }, duration);
+                if self.error.is_none() {
+                    self.add(Range { start: duration - kept, end: duration, at: None }, duration);
                 }
-                Err(why) => self.error = Some(why),
-            },
+            }
             Edit::Remove(index) if index < self.ranges.len() => {
                 self.ranges.remove(index);
             }
             Edit::Remove(_) => {}
             Edit::Loop(on) => self.looping = on,
             Edit::InPlace(on) => self.in_place = on,
+        }
+    }
+
+    fn add(&mut self, range: Range, duration: f64) {
+        match check(range, duration, &self.ranges) {
+            Ok(()) => {
+                self.ranges.push(range);
+                self.ranges.sort_by(|a, b| a.start.total_cmp(&b.start));
+            }
+            Err(why) => self.error = Some(why),
         }
     }
 
@@ -129,6 +148,8 @@ pub fn control(app: &App, ctx: &Context<App>) -> Html {
                     title="Where the range starts in the result (empty: at the matching time)"
                     aria-label="Lock at (seconds of the result, optional)"/>
                 <button id="add-lock" onclick={onadd}>{"Add lock"}</button>
+                <button id="keep-ends" title={format!("Lock the clip's first and last {KEPT_END} s at the result's start and end: a move the clip shows only at an end (a final stop, a closing pose) is one free generation leaves out")}
+                    onclick={link.callback(|_| Msg::Lock(Edit::KeepEnds))}>{"Keep the ends"}</button>
                 if let Some((start, end)) = selected {
                     <button id="lock-selection" title="Lock the range selected on the timeline"
                         onclick={link.callback(move |_| Msg::Lock(Edit::Add(Range { start, end, at: None })))}>{"Lock selection"}</button>

@@ -400,8 +400,7 @@ impl Component for App {
                 }
             }
             Msg::Lock(edit) => {
-                let duration =
-                    self.clip.as_ref().map_or(0.0, |c| motif_motion::length::duration(c.performance_frames, c.bvh.frame_time));
+                let duration = self.clip.as_ref().map_or(0.0, |c| c.performance_frames as f64 * c.bvh.frame_time);
                 self.locks.edit(edit, duration);
             }
         }

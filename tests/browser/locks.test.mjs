@@ -1,7 +1,8 @@
 // Locked segments and loops in the app: a range of the original added in the result panel is
 // drawn on the timeline and kept verbatim in the result (where the engine places it, or at the
 // time "at" names), the Loop switch closes the result's loop, tiled or in place (checked on the
-// downloaded files with `motif eval` and `motif export`), and a bad range is a sentence.
+// downloaded files with `motif eval` and `motif export`), "Keep the ends" locks both ends of the
+// clip, and a bad range is a sentence.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -59,7 +60,7 @@ test('a locked range and the loop switch shape the generated result', { skip }, 
   await train(page, 110); // the clip: 75 frames, 2.47 s at 30 fps
 
   await addLock(page, 2, 9);
-  assert.match(await page.textContent('#lock-error'), /9 s is past the clip's end \(2\.47 s\)/);
+  assert.match(await page.textContent('#lock-error'), /9 s is past the clip's end \(2\.50 s\)/);
   await addLock(page, 0.5, 1.2);
   await addLock(page, 1, 2);
   assert.match(await page.textContent('#lock-error'), /overlaps the lock 0\.5 s to 1\.2 s/);
@@ -104,5 +105,17 @@ test('a locked range and the loop switch shape the generated result', { skip }, 
   await page.click('#lock-selection');
   const shown = (frame) => (frame * 0.033333).toFixed(2);
   assert.equal(await page.textContent('#lock-list li'), `${shown(start)} s – ${shown(end)} s ×`);
+  await page.click('.remove-lock');
+
+  // "Keep the ends" locks the clip's first and last second, up to its last frame, at the result's
+  // start and end, as the CLI's --keep-ends 1s: the 110-frame result closes on frames 45–74.
+  await page.click('#keep-ends');
+  const listed = await page.$$eval('#lock-list li', (items) => items.map((item) => item.textContent));
+  assert.deepEqual(listed, ['0.00 s – 1.00 s ×', '1.50 s – 2.50 s ×']);
+  await generate(page, 7);
+  const ends = await download(page, 'locks-kept-ends.bvh');
+  const endsReport = evalSeams(ends.path, ['--keep-ends', '1s']);
+  assert.match(endsReport, /out of lock +at frame 30\b/);
+  assert.match(endsReport, /into lock +at frame 80\b/);
   assert.deepEqual(page.errors, []);
 });
