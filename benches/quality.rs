@@ -23,10 +23,10 @@
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [trace=1] [key=value ...]`,
+//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [search=ROUNDS] [trace=1] [key=value ...]`,
 //! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
 //! post-processing of the shipped samples (drift control, foot fix), `ends` locks the clip's first
-//! and last SECONDS into the shipped samples' ends, `pick` ships the best of K draws by coverage, `trace` notes where each
+//! and last SECONDS into the shipped samples' ends, `pick` ships the best of K draws by coverage, `search` sets the coverage search's rounds, `trace` notes where each
 //! level's losses ended; keys as in `Config` (critic, fresh, replay, pool, znoise=
 //! sample|channel, scaling=channel|rotations, iterations, coarse (coarse_emphasis), lr, hidden=64,128,128, pace: the pace
 //! check's limit, 0 = off).
@@ -34,7 +34,7 @@
 mod common;
 
 use burn::prelude::Device;
-use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, Scaling, Training};
+use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, SEARCH_ROUNDS, Scaling, Training};
 use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints, spans_text, uncovered};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
@@ -258,6 +258,8 @@ struct Setup {
     ends: Option<f64>,
     /// `pick=K`: each shipped sample is the one of K draws that covers most of the clip.
     pick: u64,
+    /// `search=ROUNDS`: the coverage search's rounds for every sample's coarsest noise.
+    search: usize,
 }
 
 /// The locks that keep `seconds` of each end of `original`.
@@ -307,7 +309,7 @@ fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
     let draw = |frames: usize, shipped: bool| -> Vec<Motion> {
         let (drift_control, foot_fix) = if shipped { setup.post } else { (false, false) };
-        let options = |seed| GenerateOptions { seed, drift_control, foot_fix, ..Default::default() };
+        let options = |seed| GenerateOptions { seed, drift_control, foot_fix, search: setup.search, ..Default::default() };
         let ends = setup.ends.filter(|_| shipped).map(|seconds| kept_ends(original, seconds));
         let sample = |seed| match &ends {
             Some(locks) => model.generate_constrained(&device, frames, &options(seed), original, locks),
@@ -393,7 +395,7 @@ fn mean_sd(values: impl Iterator<Item = f64>) -> String {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut clips, mut seeds, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 2usize);
-    let mut setup = Setup { samples: 4, post: (true, true), ..Setup::default() };
+    let mut setup = Setup { samples: 4, post: (true, true), search: SEARCH_ROUNDS, ..Setup::default() };
     let (mut engine_names, mut results_dir) = ("gan", None);
     let mut config = Config::preset(Preset::Balanced);
     for arg in &args {
@@ -406,6 +408,7 @@ fn main() {
             "save" => setup.save = Some(PathBuf::from(value)),
             "load" => setup.load = Some(PathBuf::from(value)),
             "trace" => setup.trace = flag(value),
+            "search" => setup.search = value.parse().unwrap_or_else(|_| panic!("search={value}: not a count")),
             "pick" => setup.pick = value.parse().unwrap_or_else(|_| panic!("pick={value}: not a count")),
             "ends" => setup.ends = Some(value.parse().unwrap_or_else(|_| panic!("ends={value}: not a number of seconds"))),
             "post" => {

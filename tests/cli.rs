@@ -439,6 +439,29 @@ fn a_model_for_another_skeleton_is_refused_in_one_line() {
 }
 
 #[test]
+fn the_coverage_search_is_on_unless_search_0_asks_for_the_seeds_own_draw() {
+    let clip = swinging_file("search-clip.bvh", 40);
+    let model = scratch("search.motif-model");
+    let model = model.to_str().unwrap();
+    let result = |name: &str, extra: &[&str]| {
+        let out = scratch(name);
+        let mut args = vec!["resize", &clip, "--ratio", "2", "--preset", "tiny", "-o", out.to_str().unwrap()];
+        args.extend(extra);
+        let run = motif(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let default = result("search-default.bvh", &["--save-model", model]);
+    assert_eq!(default, result("search-4.bvh", &["--model", model, "--search", "4"]));
+    assert_ne!(default, result("search-0.bvh", &["--model", model, "--search", "0"]));
+    for rounds in ["65", "-1", "many"] {
+        let line = refusal(&["resize", "{}", "--ratio", "2", "--search", rounds, "-o", model]);
+        assert!(line.starts_with(&format!("motif: invalid value '{rounds}' for '--search <SEARCH>'")), "{line}");
+        assert!(line.contains(&format!("\"{rounds}\" is not a number of rounds from 0 to 64")), "{line}");
+    }
+}
+
+#[test]
 fn a_bvh_file_given_as_a_model_is_refused_in_one_line() {
     let path = scratch("not-a-model-in.bvh");
     std::fs::write(&path, swinging(40)).unwrap();

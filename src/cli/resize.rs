@@ -5,7 +5,7 @@ use super::eval::read_motion;
 use super::{ConstraintArgs, Failure, Length};
 use burn::prelude::Device;
 use clap::ValueEnum;
-use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, Training};
+use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, Progress, SEARCH_ROUNDS, Training};
 use motif_methods::Method;
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
@@ -60,6 +60,10 @@ pub struct GanArgs {
     /// Keep the original's structure above this pyramid level (0 = free generation).
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub keep_structure: usize,
+    /// Rounds of the coverage search per 30 frames of the result, 0 to 64 (0 = the seed's own
+    /// draw): more rounds show more of the clip's moves in each result, for a little less variety.
+    #[arg(long, default_value_t = SEARCH_ROUNDS, value_parser = parse_search, allow_negative_numbers = true)]
+    pub search: usize,
     /// Save the trained model here.
     #[arg(long, conflicts_with = "model")]
     pub save_model: Option<PathBuf>,
@@ -90,6 +94,16 @@ fn parse_method(name: &str) -> Result<ResizeMethod, String> {
         let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
         format!("unknown method {name:?} (gan, {})", names.join(", "))
     })
+}
+
+/// The most rounds per window `--search` takes: past about 16 the search finds little more.
+const MAX_SEARCH: usize = 64;
+
+fn parse_search(value: &str) -> Result<usize, String> {
+    match value.parse() {
+        Ok(rounds) if rounds <= MAX_SEARCH => Ok(rounds),
+        _ => Err(format!("{value:?} is not a number of rounds from 0 to {MAX_SEARCH}")),
+    }
 }
 
 fn parse_preset(name: &str) -> Result<Preset, String> {
@@ -147,7 +161,8 @@ pub fn gan_generate(
     args: &GanArgs,
     (motion, constraints): (&Motion, &Constraints),
 ) -> Result<Motion, Failure> {
-    let options = GenerateOptions { seed, keep_structure: args.keep_structure, ..GenerateOptions::default() };
+    let options =
+        GenerateOptions { seed, keep_structure: args.keep_structure, search: args.search, ..GenerateOptions::default() };
     if constraints.is_empty() {
         return model.generate(device, frames, &options).map_err(Failure);
     }

@@ -4,6 +4,7 @@ use super::model::Gan;
 use super::nets::{constant, read_async, upload};
 use super::pyramid;
 use super::rng::{Draws, Rng};
+use super::search::Coarsest;
 use super::train::{Upsampler, residual, scaled};
 use burn::prelude::*;
 use motif_motion::locks::{Pin, pinned_frames, pulled_frames};
@@ -59,14 +60,15 @@ impl Gan {
         seed: u64,
         keep_structure: usize,
     ) -> Result<Vec<f32>, String> {
-        self.generate_pinned_features(device, frames, seed, keep_structure, &[]).await
+        self.generate_pinned_features(device, frames, seed, keep_structure, &[], 0).await
     }
 
     /// [`Gan::generate_features`] with the original's frames pinned where `pins` say (working-rate
     /// frames of the output): at every level the pinned frames of that level's output are replaced
     /// by the original's (and those next to them pulled toward the original's, [`PIN_HALO`]), so
     /// the finer levels inpaint around them, as GANimator's key-frame editing fixes parts of the
-    /// coarse input.
+    /// coarse input. A generation from noise takes `search` rounds of the coverage search
+    /// ([`crate::search`]) for its coarsest noise; 0 keeps the seed's own draw.
     pub async fn generate_pinned_features(
         &self,
         device: &Device,
@@ -74,6 +76,7 @@ impl Gan {
         seed: u64,
         keep_structure: usize,
         pins: &[Pin],
+        search: usize,
     ) -> Result<Vec<f32>, String> {
         if frames < 2 {
             return Err(format!("cannot generate {frames} frames (at least 2)"));
@@ -83,8 +86,16 @@ impl Gan {
         let run = if start == 0 { pyramid::generated_frames(&self.lengths, self.hidden.len() + 1, frames) } else { frames };
         let margin = (run - frames) / 2;
         let targets = pyramid::target_lengths(&self.lengths, run);
-        let noise = scaled(&Rng::new(seed).noise_map(self.channels, targets[start]), self.amplitudes[start]);
         let pins: Vec<Pin> = pins.iter().map(|p| p.shifted(margin as f64)).collect();
+        let row = if start == 0 {
+            let to_coarsest = |t: usize| (t as f64 * targets[0] as f64 / run as f64).round() as usize;
+            let kept = to_coarsest(margin)..to_coarsest(margin + frames).min(targets[0]);
+            let level = Coarsest { frames: targets[0], kept, pins: &pins, finest: run };
+            self.searched_noise(device, &level, seed, search).await?
+        } else {
+            Rng::new(seed).normals(targets[start])
+        };
+        let noise = scaled(&row.repeat(self.channels), self.amplitudes[start]);
         let out = self.synthesise(device, &targets, start, &noise, Levels { pins: &pins, capture: None }).await?;
         Ok(out[margin * self.channels..(margin + frames) * self.channels].to_vec())
     }
@@ -168,6 +179,12 @@ impl Gan {
     }
 }
 
+/// A level's pins as a blend: `output · keep[t] + values` (channel-major `channels × frames`).
+pub(crate) struct PinBlend {
+    pub keep: Vec<f32>,
+    pub values: Vec<f32>,
+}
+
 /// Working frames on each side of a pin over which every level's output is pulled toward the
 /// original's own frames next to the locked range: the generated motion then arrives at a lock
 /// moving as the original does there, and the seam's blend has less to hide. Narrower halos left
@@ -180,20 +197,31 @@ impl Gan {
     /// original's frames as far from the locked range.
     fn pin(&self, x: Tensor<3>, pins: &[Pin], finest: usize, device: &Device) -> Tensor<3> {
         let [_, c, level] = x.dims();
+        match self.pin_blend(pins, finest, level) {
+            Some(PinBlend { keep, values }) => {
+                let keep = constant::<3, Float>(TensorData::new(keep, [1, 1, level]), device);
+                x * keep + upload(&values, c, level, device)
+            }
+            None => x,
+        }
+    }
+
+    /// What [`Gan::pin`] does to a level of `level` frames: each frame's output is scaled by
+    /// `keep[t]` and `values` (channel-major) added; `None` where no frame is pinned or pulled.
+    pub(crate) fn pin_blend(&self, pins: &[Pin], finest: usize, level: usize) -> Option<PinBlend> {
         let pulled = pulled_frames(pins, finest, level, PIN_HALO, self.frames());
         if pulled.is_empty() {
-            return x;
+            return None;
         }
         let mut keep = vec![1.0f32; level];
-        let mut values = vec![0.0f32; c * level];
+        let mut values = vec![0.0f32; self.channels * level];
         for &(t, source, weight) in &pulled {
             keep[t] = 1.0 - weight;
             for (channel, value) in self.original_at(source).into_iter().enumerate() {
                 values[channel * level + t] = weight * value;
             }
         }
-        let keep = constant::<3, Float>(TensorData::new(keep, [1, 1, level]), device);
-        x * keep + upload(&values, c, level, device)
+        Some(PinBlend { keep, values })
     }
 
     /// The normalised original at fractional finest frame `t`, linearly interpolated (as the

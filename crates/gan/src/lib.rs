@@ -39,12 +39,13 @@ pub mod nets;
 pub mod penalty;
 pub mod pyramid;
 pub mod rng;
+pub mod search;
 pub mod support;
 pub mod train;
 pub mod training;
 
 pub use config::{Config, Preset, ReconstructionNoise, Scaling};
 pub use model::Gan;
-pub use motion_model::{GenerateOptions, LevelMotion, Model, Prepared};
+pub use motion_model::{GenerateOptions, LevelMotion, Model, Prepared, SEARCH_ROUNDS};
 pub use train::{Losses, Progress, TrainData, TrainError, Trainer};
 pub use training::{Pace, Training};

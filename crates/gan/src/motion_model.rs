@@ -183,11 +183,18 @@ pub struct GenerateOptions {
     pub drift_control: bool,
     /// Hold planted feet: the root follows the supporting foot, then leg IK holds each plant.
     pub foot_fix: bool,
+    /// Rounds of the coverage search for the coarsest noise ([`crate::search`]) per coverage
+    /// window of the result; 0 ships the seed's own draw.
+    pub search: usize,
 }
+
+/// The coverage search's rounds per window unless asked otherwise: more cover more of the clip
+/// for less diversity and a little more jitter (`cargo bench --bench quality -- search=N`).
+pub const SEARCH_ROUNDS: usize = 4;
 
 impl Default for GenerateOptions {
     fn default() -> Self {
-        GenerateOptions { seed: 0, keep_structure: 0, drift_control: true, foot_fix: true }
+        GenerateOptions { seed: 0, keep_structure: 0, drift_control: true, foot_fix: true, search: SEARCH_ROUNDS }
     }
 }
 
@@ -244,7 +251,8 @@ impl Model {
         }
         let layout = &self.features.layout;
         let c = layout.channels;
-        let mut data = self.gan.generate_pinned_features(device, work, options.seed, options.keep_structure, pins).await?;
+        let mut data =
+            self.gan.generate_pinned_features(device, work, options.seed, options.keep_structure, pins, options.search).await?;
         if options.drift_control {
             let ground: Vec<usize> = (0..3).filter(|&a| a != layout.up).map(|a| layout.root + a).collect();
             let root = [ground[0], ground[1]];

@@ -220,11 +220,13 @@ fn trained_clip(model: &Model) -> Motion {
 }
 
 /// [`CHECK_SAMPLES`] samples of `model` at twice the clip's length (seeds 0, 1, …), `shipped`
-/// (drift control and foot fix) or straight from the network.
+/// (drift control and foot fix) or straight from the network. Each is its seed's own draw: the
+/// coverage search made every training several seconds longer (the quality bench's walk, 17.6 →
+/// 23.5 CPU s) and, measuring the pace of chosen draws, kept the tempo worse (walk 0.89 for 1.00).
 async fn check_samples(model: &Model, shipped: bool, device: &Device) -> Result<Vec<Motion>, String> {
     let mut samples = Vec::with_capacity(CHECK_SAMPLES as usize);
     for seed in 0..CHECK_SAMPLES {
-        let options = GenerateOptions { seed, drift_control: shipped, foot_fix: shipped, ..Default::default() };
+        let options = GenerateOptions { seed, drift_control: shipped, foot_fix: shipped, search: 0, ..Default::default() };
         samples.push(model.generate_async(device, 2 * model.input_frames(), &options).await?);
     }
     Ok(samples)
