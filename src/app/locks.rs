@@ -39,8 +39,9 @@ pub enum Edit {
     InPlace(bool),
 }
 
-/// Seconds "Keep the ends" locks at each end (a quarter of a clip shorter than four): a move
-/// a clip shows only at an end, a final stop or a held closing pose, is one free generation drops.
+/// Seconds "Keep the ends" locks at each end (half of a clip shorter than two, as far as the CLI's
+/// `--keep-ends` goes): a move a clip shows only at an end, a final stop or a held closing pose, is
+/// one free generation drops.
 pub const KEPT_END: f64 = 1.0;
 
 impl Locks {
@@ -51,7 +52,7 @@ impl Locks {
         match edit {
             Edit::Add(range) => self.add(range, duration),
             Edit::KeepEnds => {
-                let kept = KEPT_END.min(duration / 4.0);
+                let kept = KEPT_END.min(duration / 2.0);
                 self.add(Range { start: 0.0, end: kept, at: None }, duration);
                 if self.error.is_none() {
                     self.add(Range { start: duration - kept, end: duration, at: None }, duration);

@@ -60,8 +60,9 @@ pub struct GanArgs {
     /// Keep the original's structure above this pyramid level (0 = free generation).
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub keep_structure: usize,
-    /// Rounds of the coverage search per 30 frames of the result, 0 to 64 (0 = the seed's own
-    /// draw): more rounds show more of the clip's moves in each result, for a little less variety.
+    /// Rounds of the coverage search per second of the result (30 frames at the GAN's working
+    /// rate), 0 to 64 (0 = the seed's own draw): more rounds show more of the clip's moves in
+    /// each result, for a little less variety.
     #[arg(long, default_value_t = SEARCH_ROUNDS, value_parser = parse_search, allow_negative_numbers = true)]
     pub search: usize,
     /// Save the trained model here.

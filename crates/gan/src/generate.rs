@@ -67,8 +67,8 @@ impl Gan {
     /// frames of the output): at every level the pinned frames of that level's output are replaced
     /// by the original's (and those next to them pulled toward the original's, [`PIN_HALO`]), so
     /// the finer levels inpaint around them, as GANimator's key-frame editing fixes parts of the
-    /// coarse input. A generation from noise takes `search` rounds of the coverage search
-    /// ([`crate::search`]) for its coarsest noise; 0 keeps the seed's own draw.
+    /// coarse input. A generation from noise chooses its coarsest noise by `search` rounds of the
+    /// coverage search per coverage window ([`crate::search`]); 0 keeps the seed's own draw.
     pub async fn generate_pinned_features(
         &self,
         device: &Device,
