@@ -49,6 +49,14 @@ struct Redraw {
     normals: Vec<f32>,
 }
 
+/// A candidate output (pinned, channel-major), its distances to the clip and its incompleteness.
+#[derive(Default)]
+struct Scored {
+    out: Vec<f32>,
+    distances: Vec<f32>,
+    cost: f32,
+}
+
 /// Where a search stands: its noise row, the coarsest level's output from it (pinned,
 /// channel-major) and the distances of the clip's frames to its kept frames (clip × kept).
 struct Search<'a> {
@@ -67,8 +75,10 @@ struct Search<'a> {
 impl Gan {
     /// The coarsest noise row (one standard normal per frame, repeated on every channel when
     /// used) after the coverage search from the seed's own draw: `rounds_per_window` rounds for
-    /// each coverage window the sample keeps, up to [`MAX_CELLS`]. Each round redraws one window's stretch in each of
-    /// [`CANDIDATES`] copies of the row and keeps the best copy if it leaves less of the clip out.
+    /// each coverage window the sample keeps, up to [`MAX_CELLS`]. Each round redraws one
+    /// window's stretch in each of [`CANDIDATES`] copies of the row and keeps the best redraw
+    /// that leaves less of the clip out, then each next best that still does, taken with those
+    /// kept, and lies far enough from them for the outputs to add up exactly.
     pub(crate) async fn searched_noise(
         &self,
         device: &Device,
@@ -93,12 +103,26 @@ impl Gan {
                     Redraw { start, normals: rng.normals(window) }
                 })
                 .collect();
-            let scored = search.score(&redraws).await?;
-            let (i, cost) = scored.iter().enumerate().map(|(i, s)| (i, s.2)).min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            if cost < best {
-                best = cost;
-                let (out, distances, _) = scored.into_iter().nth(i).unwrap();
-                search.accept(&redraws[i], out, distances);
+            let mut scored = search.score(&redraws).await?;
+            let mut improving: Vec<usize> = (0..CANDIDATES).filter(|&i| scored[i].cost < best).collect();
+            improving.sort_by(|&a, &b| scored[a].cost.total_cmp(&scored[b].cost));
+            // The best redraw, then each next one far enough from those taken for their outputs
+            // to add up exactly, while together they leave less out.
+            let mut taken: Vec<usize> = Vec::new();
+            for i in improving {
+                if !taken.iter().all(|&j| search.apart(&redraws[i], &redraws[j])) {
+                    continue;
+                }
+                let candidate = if taken.is_empty() {
+                    std::mem::take(&mut scored[i])
+                } else {
+                    search.evaluate(search.spliced(search.changed(&redraws[i]), &scored[i].out, 0, level.frames))
+                };
+                if candidate.cost < best {
+                    best = candidate.cost;
+                    search.accept(&redraws[i], candidate);
+                    taken.push(i);
+                }
             }
         }
         Ok(search.row)
@@ -190,9 +214,22 @@ impl<'a> Search<'a> {
         nearest.sum::<f32>() / (real - w + 1) as f32 / w as f32
     }
 
+    /// The output frames a redraw can change: its stretch and the generator's reach around it.
+    fn changed(&self, redraw: &Redraw) -> Range<usize> {
+        let reach = self.gan.reach();
+        redraw.start.saturating_sub(reach)..(redraw.start + redraw.normals.len() + reach).min(self.level.frames)
+    }
+
+    /// Whether two redraws are far enough apart that neither's changed frames see the other's
+    /// stretch, so that their outputs add up exactly.
+    fn apart(&self, a: &Redraw, b: &Redraw) -> bool {
+        let gap = 2 * self.gan.reach();
+        a.start + a.normals.len() + gap <= b.start || b.start + b.normals.len() + gap <= a.start
+    }
+
     /// Each redraw's output, distances and incompleteness, from one batched pass over the
     /// stretches they can change.
-    async fn score(&self, redraws: &[Redraw]) -> Result<Vec<(Vec<f32>, Vec<f32>, f32)>, String> {
+    async fn score(&self, redraws: &[Redraw]) -> Result<Vec<Scored>, String> {
         let (n, reach, w) = (self.level.frames, self.gan.reach(), self.window);
         let length = n.min(w + 4 * reach);
         let crop = |r: &Redraw| r.start.saturating_sub(2 * reach).min(n - length);
@@ -210,24 +247,36 @@ impl<'a> Search<'a> {
             .iter()
             .zip(outputs.chunks_exact(c * length))
             .map(|(r, cropped)| {
-                let changed = r.start.saturating_sub(reach)..(r.start + w + reach).min(n);
-                let mut out = self.out.clone();
-                for channel in 0..c {
-                    let from = &cropped[channel * length + changed.start - crop(r)..][..changed.len()];
-                    out[channel * n + changed.start..][..changed.len()].copy_from_slice(from);
-                }
+                let (mut out, changed) = self.spliced(self.changed(r), cropped, crop(r), length);
                 self.pin(&mut out, changed.clone());
-                let mut distances = self.distances.clone();
-                self.measure(&mut distances, &out, changed);
-                let cost = self.incompleteness(&distances);
-                (out, distances, cost)
+                self.evaluate((out, changed))
             })
             .collect())
     }
 
-    fn accept(&mut self, redraw: &Redraw, out: Vec<f32>, distances: Vec<f32>) {
+    /// The current output with frames `changed` taken from `source`, `length` frames of the
+    /// level from frame `offset` on (channel-major); and those frames.
+    fn spliced(&self, changed: Range<usize>, source: &[f32], offset: usize, length: usize) -> (Vec<f32>, Range<usize>) {
+        let n = self.level.frames;
+        let mut out = self.out.clone();
+        for channel in 0..self.gan.channels {
+            let from = &source[channel * length + changed.start - offset..][..changed.len()];
+            out[channel * n + changed.start..][..changed.len()].copy_from_slice(from);
+        }
+        (out, changed)
+    }
+
+    /// An output that differs from the current one only at frames `changed`, scored.
+    fn evaluate(&self, (out, changed): (Vec<f32>, Range<usize>)) -> Scored {
+        let mut distances = self.distances.clone();
+        self.measure(&mut distances, &out, changed);
+        let cost = self.incompleteness(&distances);
+        Scored { out, distances, cost }
+    }
+
+    fn accept(&mut self, redraw: &Redraw, scored: Scored) {
         self.row[redraw.start..redraw.start + redraw.normals.len()].copy_from_slice(&redraw.normals);
-        (self.out, self.distances) = (out, distances);
+        (self.out, self.distances) = (scored.out, scored.distances);
     }
 }
 
@@ -284,28 +333,59 @@ mod tests {
         assert!(improved >= 4, "the search improved only {improved} of 6 draws");
     }
 
+    const PINS: [Pin; 1] = [Pin { source: 10.0, at: 120.0, span: 12.0 }];
+
+    /// A small model and its coarsest level at 3× the clip, with a pin and margins cut off: where
+    /// scoring only the frames a redraw can change must match running the whole level.
+    fn pinned() -> (Gan, Coarsest<'static>) {
+        let config = Config { hidden: vec![16, 16], iterations: 20, coarsest_ratio: 0.3, ..Config::preset(Preset::Tiny) };
+        let gan = trained(config, 90, 5);
+        let frames = 3 * gan.lengths[0];
+        let level = Coarsest { frames, kept: 4..frames - 3, pins: &PINS, finest: 3 * 90 };
+        (gan, level)
+    }
+
     #[test]
     fn a_redraw_scored_on_the_frames_it_reaches_scores_as_the_whole_level_run_again() {
         // Redraws at both ends and inside, on a level with a pin and margins cut off: the
         // stretch the generator's reach covers must be all that changes.
-        let config = Config { hidden: vec![16, 16], iterations: 20, coarsest_ratio: 0.3, ..Config::preset(Preset::Tiny) };
-        let gan = trained(config, 90, 5);
-        let frames = 3 * gan.lengths[0];
-        let pins = [Pin { source: 10.0, at: 120.0, span: 12.0 }];
-        let level = Coarsest { frames, kept: 4..frames - 3, pins: &pins, finest: 3 * 90 };
-        let (device, window) = (Device::flex(), gan.coverage_window());
+        let (gan, level) = pinned();
+        let (frames, window, device) = (level.frames, gan.coverage_window(), Device::flex());
         let row = Rng::new(5).normals(frames);
         let search = pollster::block_on(Search::start(&gan, &device, &level, row.clone(), window)).unwrap();
         let mut rng = Rng::new(9);
         let redraws: Vec<Redraw> =
             [0, 3, frames / 2, frames - window].into_iter().map(|start| Redraw { start, normals: rng.normals(window) }).collect();
         let scored = pollster::block_on(search.score(&redraws)).unwrap();
-        for (redraw, (_, _, cost)) in redraws.iter().zip(scored) {
+        for (redraw, Scored { cost, .. }) in redraws.iter().zip(scored) {
             let mut redrawn = row.clone();
             redrawn[redraw.start..redraw.start + window].copy_from_slice(&redraw.normals);
             let whole = incompleteness(&gan, &level, &redrawn);
             assert!((cost - whole).abs() <= 1e-5 * whole, "redraw at {}: {cost} scored, {whole} run whole", redraw.start);
         }
+    }
+
+    #[test]
+    fn redraws_far_enough_apart_add_up_to_the_whole_level_run_again() {
+        let (gan, level) = pinned();
+        let (frames, window, device) = (level.frames, gan.coverage_window(), Device::flex());
+        let row = Rng::new(5).normals(frames);
+        let mut search = pollster::block_on(Search::start(&gan, &device, &level, row.clone(), window)).unwrap();
+        let mut rng = Rng::new(11);
+        let redraws =
+            [Redraw { start: 1, normals: rng.normals(window) }, Redraw { start: frames - window, normals: rng.normals(window) }];
+        assert!(search.apart(&redraws[0], &redraws[1]));
+        assert!(!search.apart(&redraws[0], &Redraw { start: 1 + window, normals: vec![0.0; window] }));
+        let mut scored = pollster::block_on(search.score(&redraws)).unwrap();
+        let second = std::mem::take(&mut scored[1]);
+        search.accept(&redraws[0], std::mem::take(&mut scored[0]));
+        let merged = search.evaluate(search.spliced(search.changed(&redraws[1]), &second.out, 0, frames));
+        let mut both = row.clone();
+        for r in &redraws {
+            both[r.start..r.start + window].copy_from_slice(&r.normals);
+        }
+        let whole = incompleteness(&gan, &level, &both);
+        assert!((merged.cost - whole).abs() <= 1e-5 * whole, "{} merged, {whole} run whole", merged.cost);
     }
 
     #[test]
