@@ -13,7 +13,7 @@
 
 use super::generate::PinBlend;
 use super::model::Gan;
-use super::nets::{PAD, constant, read_async};
+use super::nets::{Net, PAD, constant, read_async};
 use super::pyramid;
 use super::rng::{Draws, Rng, stream};
 use super::train::residual;
@@ -27,8 +27,8 @@ use std::ops::Range;
 const CANDIDATES: usize = 8;
 
 /// The most clip-by-output distance cells a search scores in all (a candidate scores one per clip
-/// frame and kept frame): rounds beyond it are left out, so a search over a long clip at 8× takes
-/// about a second instead of a minute.
+/// frame and kept frame): rounds beyond it are left out, so that the work of a search over a long
+/// clip at 8×, which grows with the square of the length, stays bounded.
 const MAX_CELLS: usize = 500_000_000;
 
 /// The label of the search's random stream under a sample's seed.
@@ -62,6 +62,8 @@ struct Scored {
 struct Search<'a> {
     gan: &'a Gan,
     device: &'a Device,
+    /// The coarsest generator, on the device once for the whole search.
+    generator: Net,
     level: &'a Coarsest<'a>,
     /// The clip at the coarsest level's length, frame-major.
     real: Vec<f32>,
@@ -153,7 +155,8 @@ impl<'a> Search<'a> {
         let coarse = pyramid::resample(&gan.original, c, gan.frames(), gan.lengths[0]);
         let real = pyramid::to_frame_major(&coarse, gan.lengths[0], c);
         let blend = gan.pin_blend(level.pins, level.finest, level.frames);
-        let mut search = Search { gan, device, level, real, window, blend, row, out: vec![], distances: vec![] };
+        let generator = gan.generator(0, device);
+        let mut search = Search { gan, device, generator, level, real, window, blend, row, out: vec![], distances: vec![] };
         let mut out = search.run(std::slice::from_ref(&search.row)).await?;
         search.pin(&mut out, 0..level.frames);
         let mut distances = vec![0.0; search.real_frames() * level.kept.len()];
@@ -173,7 +176,7 @@ impl<'a> Search<'a> {
         let values: Vec<f32> =
             rows.iter().flat_map(|row| row.iter().map(|v| v * amplitude).collect::<Vec<_>>().repeat(c)).collect();
         let noise = constant::<3, Float>(TensorData::new(values, [rows.len(), c, frames]), self.device);
-        read_async(residual(&self.gan.generator(0, self.device), noise, None)).await
+        read_async(residual(&self.generator, noise, None)).await
     }
 
     /// Applies the level's pins to `frames` of `out` (channel-major, the whole level).
