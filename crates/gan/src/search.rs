@@ -93,7 +93,7 @@ impl Gan {
         if rounds_per_window == 0 || level.kept.len() < window || level.frames < window {
             return Ok(row);
         }
-        let mut search = Search::start(self, device, level, row, window).await?;
+        let mut search = Search::start(self, device, level, row).await?;
         let mut best = search.incompleteness(&search.distances);
         let mut rng = stream(seed, SEARCH_STREAM);
         let cells = CANDIDATES * search.real_frames() * level.kept.len();
@@ -101,7 +101,8 @@ impl Gan {
         for _ in 0..rounds {
             let redraws: Vec<Redraw> = (0..CANDIDATES)
                 .map(|_| {
-                    let start = (rng.unit() * (level.frames - window + 1) as f32) as usize;
+                    // `unit` is below 1 in f64 but may round up to 1 as f32: clamp to the last start.
+                    let start = ((rng.unit() * (level.frames - window + 1) as f32) as usize).min(level.frames - window);
                     Redraw { start, normals: rng.normals(window) }
                 })
                 .collect();
@@ -144,14 +145,8 @@ impl Gan {
 }
 
 impl<'a> Search<'a> {
-    async fn start(
-        gan: &'a Gan,
-        device: &'a Device,
-        level: &'a Coarsest<'a>,
-        row: Vec<f32>,
-        window: usize,
-    ) -> Result<Search<'a>, String> {
-        let c = gan.channels;
+    async fn start(gan: &'a Gan, device: &'a Device, level: &'a Coarsest<'a>, row: Vec<f32>) -> Result<Search<'a>, String> {
+        let (c, window) = (gan.channels, gan.coverage_window());
         let coarse = pyramid::resample(&gan.original, c, gan.frames(), gan.lengths[0]);
         let real = pyramid::to_frame_major(&coarse, gan.lengths[0], c);
         let blend = gan.pin_blend(level.pins, level.finest, level.frames);
@@ -314,7 +309,7 @@ mod tests {
     /// How much of the clip the coarsest level leaves out from `row`, run over the whole level.
     fn incompleteness(gan: &Gan, level: &Coarsest, row: &[f32]) -> f32 {
         let device = Device::flex();
-        let search = pollster::block_on(Search::start(gan, &device, level, row.to_vec(), gan.coverage_window())).unwrap();
+        let search = pollster::block_on(Search::start(gan, &device, level, row.to_vec())).unwrap();
         search.incompleteness(&search.distances)
     }
 
@@ -355,7 +350,7 @@ mod tests {
         let (gan, level) = pinned();
         let (frames, window, device) = (level.frames, gan.coverage_window(), Device::flex());
         let row = Rng::new(5).normals(frames);
-        let search = pollster::block_on(Search::start(&gan, &device, &level, row.clone(), window)).unwrap();
+        let search = pollster::block_on(Search::start(&gan, &device, &level, row.clone())).unwrap();
         let mut rng = Rng::new(9);
         let redraws: Vec<Redraw> =
             [0, 3, frames / 2, frames - window].into_iter().map(|start| Redraw { start, normals: rng.normals(window) }).collect();
@@ -373,7 +368,7 @@ mod tests {
         let (gan, level) = pinned();
         let (frames, window, device) = (level.frames, gan.coverage_window(), Device::flex());
         let row = Rng::new(5).normals(frames);
-        let mut search = pollster::block_on(Search::start(&gan, &device, &level, row.clone(), window)).unwrap();
+        let mut search = pollster::block_on(Search::start(&gan, &device, &level, row.clone())).unwrap();
         let mut rng = Rng::new(11);
         let redraws =
             [Redraw { start: 1, normals: rng.normals(window) }, Redraw { start: frames - window, normals: rng.normals(window) }];
