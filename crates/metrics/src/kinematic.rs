@@ -70,16 +70,20 @@ pub fn horizontal_length(v: Vec3, up: usize) -> f64 {
     flat.length() as f64
 }
 
-/// Diagonal of the floor-plane bounding box of one joint's path.
-pub fn horizontal_extent(positions: &[Vec3], joints: usize, joint: usize, up: usize) -> f64 {
+/// Diagonal of the floor-plane bounding box of one joint's path, the box stretched along the
+/// path's net travel by `further` times that travel: 0 measures the path as it is, 1 as if it
+/// went on as far again (a walk twice as long covers twice the ground, a dance on the spot
+/// hardly more).
+pub fn horizontal_extent(positions: &[Vec3], joints: usize, joint: usize, up: usize, further: f64) -> f64 {
     let mut path = positions.iter().skip(joint).step_by(joints.max(1));
-    let Some(first) = path.next() else { return 0.0 };
-    let (mut lo, mut hi) = (*first, *first);
-    for p in path {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
+    let Some(&first) = path.next() else { return 0.0 };
+    let (mut lo, mut hi, mut last) = (first, first, first);
+    for &p in path {
+        lo = lo.min(p);
+        hi = hi.max(p);
+        last = p;
     }
-    horizontal_length(hi - lo, up)
+    horizontal_length(hi - lo + (last - first).abs() * further as f32, up)
 }
 
 /// A foot is planted while it is within `tolerance` of its ground height; ground heights are
@@ -148,9 +152,15 @@ mod tests {
     fn jerk_is_zero_on_constant_acceleration_and_extent_measures_the_box() {
         let path: Vec<Vec3> = (0..50).map(|t| Vec3::new((t * t) as f32, 0.0, 2.0 * t as f32)).collect();
         assert!(mean_jerk(&path, 1, 0.1) < 1e-3);
-        let extent = horizontal_extent(&path, 1, 0, 1);
+        let extent = horizontal_extent(&path, 1, 0, 1, 0.0);
         assert!((extent - (49.0f64 * 49.0).hypot(98.0)).abs() < 1e-3);
         // Z up: the floor is x/y, and this path runs straight up.
-        assert!((horizontal_extent(&path, 1, 0, 2) - 49.0 * 49.0).abs() < 1e-3);
+        assert!((horizontal_extent(&path, 1, 0, 2, 0.0) - 49.0 * 49.0).abs() < 1e-3);
+        // Going on as far again along a path that only goes one way doubles the box.
+        assert!((horizontal_extent(&path, 1, 0, 1, 1.0) - 2.0 * extent).abs() < 1e-3);
+        // A path that comes back where it started has no travel to stretch the box along.
+        let there_and_back: Vec<Vec3> = (0..50).map(|t| Vec3::new((t as f32 / 49.0 * 6.3).sin(), 0.0, 0.0)).collect();
+        let as_is = horizontal_extent(&there_and_back, 1, 0, 1, 0.0);
+        assert!((horizontal_extent(&there_and_back, 1, 0, 1, 3.0) - as_is).abs() < 0.05 * as_is);
     }
 }

@@ -35,7 +35,10 @@ pub struct Metrics {
     pub jitter: f64,
     /// Mean joint speed of the result over the original's (1 = same speed).
     pub speed_ratio: f64,
-    /// Horizontal extent of the root path over the original's (1 = same space used).
+    /// Horizontal extent of the root path against the space the clip allows: from its own extent
+    /// to that extent stretched along its net travel to the result's duration (a longer walk may
+    /// go further, a dance on the spot may not wander off), as the GAN's drift control holds it.
+    /// 1 = within that space; below, over the clip's extent; above, over the stretched one.
     pub root_drift: f64,
 }
 
@@ -90,7 +93,7 @@ impl Metrics {
         Column {
             name: "root_drift",
             label: "root drift",
-            reading: "extent of the root path over the original's; 1 uses the same space",
+            reading: "extent of the root path against the original's, up to it stretched along its travel to the result's length; 1 stays in that space",
         },
     ];
 
@@ -145,13 +148,19 @@ pub fn evaluate(original: &Motion, result: &Motion) -> Metrics {
     let (p, q) = (original.world_positions(), result.world_positions());
     let up = original.up_axis();
     let speed = kinematic::mean_joint_speed(&p, joints, original.frame_time);
-    let extent = |positions| kinematic::horizontal_extent(positions, joints, 0, up).max(MIN_ROOT_EXTENT * height);
+    let duration = |m: &Motion| m.frames().saturating_sub(1) as f64 * m.frame_time;
+    let further = (duration(result) / duration(original).max(f64::MIN_POSITIVE) - 1.0).max(0.0);
+    let extent =
+        |positions, further| kinematic::horizontal_extent(positions, joints, 0, up, further).max(MIN_ROOT_EXTENT * height);
     Metrics {
         patch: patch_scores(&a, &b, channels),
         foot_skating: planted_skate(original, &p, result, &q, &feet),
         jitter: kinematic::mean_jerk(&q, joints, result.frame_time) / height,
         speed_ratio: ratio_of_speeds(speed, kinematic::mean_joint_speed(&q, joints, result.frame_time)),
-        root_drift: extent(&q) / extent(&p),
+        root_drift: {
+            let (used, own, continued) = (extent(&q, 0.0), extent(&p, 0.0), extent(&p, further));
+            used / used.clamp(own, continued)
+        },
     }
 }
 

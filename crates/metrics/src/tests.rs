@@ -30,6 +30,31 @@ fn a_clip_against_itself_is_fully_covered_and_not_diverse() {
 }
 
 #[test]
+fn a_longer_walk_may_go_further_but_not_sideways_nor_stand_still() {
+    // The walk played twice: the second time from where the first ended is what the clip would
+    // do if it went on (no drift), and so is the same ground in twice the time; the second time
+    // off to the side, or no walking at all, is drift.
+    let walk = clip();
+    let (n, joints) = (walk.frames(), walk.skeleton.len());
+    let times: Vec<f64> = (0..2 * n - 1).map(|f| (if f < n { f } else { f - (n - 1) }) as f64).collect();
+    let twice = |offset: Vec3| {
+        let mut twice = walk.sample(&times, walk.frame_time);
+        (n..twice.frames()).for_each(|f| twice.translations[f * joints] += offset);
+        evaluate(&walk, &twice).root_drift
+    };
+    let travel = walk.translations[(n - 1) * joints] - walk.translations[0];
+    let up = walk.up_axis();
+    let mut across = travel.cross(Vec3::from_array(std::array::from_fn(|a| if a == up { 1.0 } else { 0.0 })));
+    across[up] = 0.0;
+    assert!((twice(travel) - 1.0).abs() < 0.05, "walked on: {}", twice(travel));
+    assert!(twice(travel + 3.0 * across) > 1.5, "walked off to the side: {}", twice(travel + 3.0 * across));
+    let slowed = walk.sample(&(0..2 * n - 1).map(|f| f as f64 / 2.0).collect::<Vec<_>>(), walk.frame_time);
+    assert!((evaluate(&walk, &slowed).root_drift - 1.0).abs() < 1e-6, "the same ground in twice the time");
+    let still = walk.sample(&vec![0.0; 2 * n], walk.frame_time);
+    assert!(evaluate(&walk, &still).root_drift < 0.2, "stood still");
+}
+
+#[test]
 fn shuffled_segments_are_covered_but_diverse_only_below_the_copy_length() {
     // At 120 fps, 60-frame pieces are 15 frames at GANimator's 30 fps: shorter than the 30-frame
     // segments global diversity may copy, so it must pay for every piece. 120-frame pieces (30 at
