@@ -80,9 +80,22 @@ fn demo_writes_a_clip_and_rejects_bad_lengths() {
 
 /// TINY's skeleton with `frames` frames of a swinging foot.
 fn swinging(frames: usize) -> String {
-    let header = TINY.split("Frames:").next().unwrap();
+    swinging_at(frames, 1.0)
+}
+
+/// [`swinging`] with every length times `scale`.
+fn swinging_at(frames: usize, scale: f32) -> String {
+    let header = TINY
+        .split("Frames:")
+        .next()
+        .unwrap()
+        .replace("OFFSET 1 -5 0", &format!("OFFSET {scale} {} 0", -5.0 * scale))
+        .replace("OFFSET 0 -1 1", &format!("OFFSET 0 {} {scale}", -scale));
     let rows: String = (0..frames)
-        .map(|f| format!("{} 5 0 {} 0 0 {} 0 0\n", f as f32 * 0.1, (f as f32 * 0.3).sin() * 20.0, (f as f32 * 0.2).cos() * 30.0))
+        .map(|f| {
+            let (x, y) = (f as f32 * 0.1 * scale, 5.0 * scale);
+            format!("{x} {y} 0 {} 0 0 {} 0 0\n", (f as f32 * 0.3).sin() * 20.0, (f as f32 * 0.2).cos() * 30.0)
+        })
         .collect();
     format!("{header}Frames: {frames}\nFrame Time: 0.0333333\n{rows}")
 }
@@ -197,6 +210,35 @@ fn filmstrip_draws_one_row_per_clip() {
     assert_eq!(text.matches("<path").count(), 12, "{text}");
     let out = motif(&["filmstrip", &file, "-o", svg.to_str().unwrap(), "--every", "0"]);
     assert!(String::from_utf8(out.stderr).unwrap().contains("--every"));
+}
+
+#[test]
+fn filmstrip_draws_a_clip_at_a_tenth_of_the_scale_as_tall_as_the_clip() {
+    // Another tool's output may come at another scale (GANimator writes the CMU walk at 0.14×):
+    // each row fills its own height, so the same motion draws the same figures a row lower.
+    let small = scratch("swing-tenth.bvh");
+    std::fs::write(&small, swinging_at(30, 0.1)).unwrap();
+    let (file, svg) = (swinging_file("swing-full.bvh", 30), scratch("tenth-strip.svg"));
+    let out = motif(&["filmstrip", &file, small.to_str().unwrap(), "-o", svg.to_str().unwrap(), "--every", "0.5"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let strip = std::fs::read_to_string(&svg).unwrap();
+    let figures: Vec<Vec<f64>> = strip
+        .split(" d=\"")
+        .skip(1)
+        .map(|path| {
+            path.split('"').next().unwrap().split(['M', 'L', ' ']).filter(|v| !v.is_empty()).map(|v| v.parse().unwrap()).collect()
+        })
+        .collect();
+    let (full, small) = figures.split_at(figures.len() / 2);
+    assert!(!full.is_empty() && full.len() == small.len(), "{strip}");
+    for (a, b) in full.iter().zip(small) {
+        assert_eq!(a.len(), b.len());
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            // Points alternate x, y; a row is 112 units tall; coordinates are written to 0.1.
+            let expected = if k % 2 == 0 { *x } else { x + 112.0 };
+            assert!((y - expected).abs() <= 0.25, "point {k}: {x} in the clip's row, {y} in the tenth's\n{strip}");
+        }
+    }
 }
 
 /// Runs `motif` on a 40-frame clip (`{}` in `args` is its path); the one-line error it must fail with.

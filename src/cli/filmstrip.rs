@@ -1,6 +1,6 @@
 //! `motif filmstrip CLIP... -o strip.svg`: each clip as a row of stick figures, one every
-//! `--every` seconds, seen from the side, on one time axis and one scale, so a reader can see at a
-//! glance whether two clips move alike or one replays the other.
+//! `--every` seconds, seen from the side, on one time axis and at one figure height, so a reader
+//! can see at a glance whether two clips move alike or one replays the other.
 
 use super::Failure;
 use super::eval::read_motion;
@@ -41,9 +41,6 @@ pub fn run(args: Args) -> Result<(), Failure> {
     if cells > 2000 {
         return Err(Failure(format!("motif: --every: {cells} figures per row; use a larger step")));
     }
-    // One scale for every row: the tallest clip fills its row.
-    let height = rows.iter().map(|(_, m)| m.skeleton.height()).fold(0.0, f32::max).max(1e-6) as f64;
-    let scale = CELL * 1.6 / height;
     let row_height = CELL * 2.0;
     let (width, total) = (LABEL + cells as f64 * CELL + 10.0, row_height * rows.len() as f64 + 24.0);
     let mut svg = String::new();
@@ -66,6 +63,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
         let positions = motion.world_positions();
         let n = motion.skeleton.len();
         let ground = positions.iter().map(|p| p[up]).fold(f32::INFINITY, f32::min) as f64;
+        // Each skeleton fills its row: clips of one skeleton share a scale, and another tool's
+        // output at another scale (GANimator writes the CMU walk at 0.14×) reads beside its clip.
+        let scale = CELL * 1.6 / (motion.skeleton.height() as f64).max(1e-6);
         for k in 0..cells {
             let frame = (k as f64 * args.every / motion.frame_time).round() as usize;
             if frame >= motion.frames() {
