@@ -23,8 +23,9 @@
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan,match,files results=DIR] [preset=balanced] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [search=ROUNDS] [trace=1] [key=value ...]`,
-//! `save` keeps each trained model, `load` scores saved ones instead of training, `post` is the
+//! [engine=gan,match,files results=DIR] [preset=balanced,quality] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [search=ROUNDS] [trace=1] [key=value ...]`,
+//! `preset` lists the GAN presets, a row each; `save` keeps each trained model as
+//! `DIR/PRESET/CLIP-SEED.model`, `load` scores saved ones instead of training, `post` is the
 //! post-processing of the shipped samples (drift control, foot fix), `ends` locks the clip's first
 //! and last SECONDS into the shipped samples' ends, `pick` ships the best of K draws by coverage, `search` sets the coverage search's rounds, `trace` notes where each
 //! level's losses ended; keys as in `Config` (critic, fresh, replay, pool, znoise=
@@ -145,17 +146,17 @@ fn ratio(a: f64, b: f64) -> f64 {
 /// (GenMM-style; its "reconstruction" is the clip itself, so its floor is 0), or another tool
 /// whose output files are under a directory.
 enum Engine {
-    Gan,
+    Gan(Preset, Config),
     Matching,
     Files(PathBuf),
 }
 
 impl Engine {
-    fn label(&self) -> &'static str {
+    fn label(&self) -> String {
         match self {
-            Engine::Gan => "gan",
-            Engine::Matching => "match",
-            Engine::Files(_) => "files",
+            Engine::Gan(preset, _) => format!("gan {preset}"),
+            Engine::Matching => "match".into(),
+            Engine::Files(_) => "files".into(),
         }
     }
 }
@@ -269,10 +270,11 @@ fn kept_ends(original: &Motion, seconds: f64) -> Constraints {
     Constraints { locks: ends.into(), looping: None }
 }
 
-/// The model for `name` and `config.seed`: trained (CPU seconds, the pace check's notes) or loaded.
-fn model(original: &Motion, name: &str, config: Config, setup: &Setup) -> (Model, f64, Vec<String>) {
+/// The model for `name` and `config.seed`: trained (CPU seconds, the pace check's notes) or loaded,
+/// as `DIR/PRESET/CLIP-SEED.model`.
+fn model(original: &Motion, name: &str, (preset, config): (Preset, Config), setup: &Setup) -> (Model, f64, Vec<String>) {
     let seed = config.seed;
-    let file = |dir: &PathBuf| dir.join(format!("{name}-{seed}.model"));
+    let file = |dir: &PathBuf| dir.join(preset.name()).join(format!("{name}-{seed}.model"));
     if let Some(path) = setup.load.as_ref().map(file) {
         let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         return (Model::from_bytes(&bytes).unwrap(), f64::NAN, vec![]);
@@ -297,14 +299,15 @@ fn model(original: &Motion, name: &str, config: Config, setup: &Setup) -> (Model
     let model: Model = training.finish().unwrap();
     let train_cpu_s = common::cpu_seconds("/proc/thread-self/stat") - cpu;
     if let Some(path) = setup.save.as_ref().map(file) {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         std::fs::write(&path, model.to_bytes()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
     (model, train_cpu_s, notes)
 }
 
-fn run(original: &Motion, name: &str, config: Config, setup: &Setup) -> Run {
+fn run(original: &Motion, name: &str, gan: (Preset, Config), setup: &Setup) -> Run {
     let device = Device::flex();
-    let (model, train_cpu_s, notes) = model(original, name, config, setup);
+    let (model, train_cpu_s, notes) = model(original, name, gan, setup);
     let rec = pollster::block_on(model.reconstruct_async(&device)).unwrap();
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
     let draw = |frames: usize, shipped: bool| -> Vec<Motion> {
@@ -351,7 +354,6 @@ fn flag(value: &str) -> bool {
 fn configure(config: &mut Config, key: &str, value: &str) {
     let number = |v: &str| v.parse::<f64>().unwrap_or_else(|_| panic!("{key}={v}: not a number"));
     match key {
-        "preset" => *config = Config { seed: config.seed, ..Config::preset(Preset::parse(value).expect("a preset name")) },
         "hidden" => config.hidden = value.split(',').map(|v| v.parse().unwrap()).collect(),
         "iterations" => config.iterations = number(value) as usize,
         "coarse" => config.coarse_emphasis = number(value) as f32,
@@ -397,7 +399,7 @@ fn main() {
     let (mut clips, mut seeds, mut jobs) = (vec!["walk", "dance", "hop", "jump"], 5u64, 2usize);
     let mut setup = Setup { samples: 4, post: (true, true), search: SEARCH_ROUNDS, ..Setup::default() };
     let (mut engine_names, mut results_dir) = ("gan", None);
-    let mut config = Config::preset(Preset::Balanced);
+    let (mut presets, mut overrides) = (vec![Preset::Balanced], vec![]);
     for arg in &args {
         let (key, value) = arg.split_once('=').unwrap_or_else(|| panic!("{arg}: expected key=value"));
         match key {
@@ -422,21 +424,30 @@ fn main() {
             }
             "engine" => engine_names = value,
             "results" => results_dir = Some(PathBuf::from(value)),
-            _ => configure(&mut config, key, value),
+            "preset" => {
+                presets = value.split(',').map(|p| Preset::parse(p).unwrap_or_else(|| panic!("{p}: not a preset"))).collect()
+            }
+            _ => overrides.push((key, value)),
         }
     }
+    // Every GAN preset's config, with the `key=value` settings applied in their order.
+    let configs = presets.iter().map(|&preset| {
+        let mut config = Config::preset(preset);
+        overrides.iter().for_each(|(key, value)| configure(&mut config, key, value));
+        (preset, config)
+    });
     let engines: Vec<Engine> = engine_names
         .split(',')
-        .map(|name| match name {
-            "gan" => Engine::Gan,
-            "match" => Engine::Matching,
-            "files" => Engine::Files(results_dir.clone().expect("engine=files needs results=DIR")),
+        .flat_map(|name| match name {
+            "gan" => configs.clone().map(|(preset, config)| Engine::Gan(preset, config)).collect(),
+            "match" => vec![Engine::Matching],
+            "files" => vec![Engine::Files(results_dir.clone().expect("engine=files needs results=DIR"))],
             _ => panic!("engine=gan|match|files, or a list of them"),
         })
         .collect();
     for engine in &engines {
         match engine {
-            Engine::Gan => println!("gan: {config:?}"),
+            Engine::Gan(preset, config) => println!("gan {preset}: {config:?}"),
             Engine::Matching => println!("match: motion matching"),
             Engine::Files(dir) => println!("files: the files under {}", dir.display()),
         }
@@ -498,7 +509,7 @@ fn main() {
                 while let Some(&(row, seed)) = work.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let (name, engine, motion) = &rows[row];
                     let r = match engine {
-                        Engine::Gan => run(motion, name, Config { seed, ..config.clone() }, &setup),
+                        Engine::Gan(preset, config) => run(motion, name, (*preset, Config { seed, ..config.clone() }), &setup),
                         Engine::Matching => run_matching(motion, seed, setup.samples),
                         Engine::Files(dir) => run_files(motion, &model_dirs(&dir.join(name))[seed as usize]),
                     };
