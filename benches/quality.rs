@@ -23,9 +23,10 @@
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan,match,files results=DIR] [preset=balanced,quality] [save=DIR | load=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [search=ROUNDS] [trace=1] [key=value ...]`,
+//! [engine=gan,match,files results=DIR] [preset=balanced,quality] [save=DIR | load=DIR] [write=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [search=ROUNDS] [trace=1] [key=value ...]`,
 //! `preset` lists the GAN presets, a row each; `save` keeps each trained model as
-//! `DIR/PRESET/CLIP-SEED.model`, `load` scores saved ones instead of training, `post` is the
+//! `DIR/PRESET/CLIP-SEED.model`, `load` scores saved ones instead of training, `write` writes
+//! each GAN model's reconstruction and samples as BVH in the files layout, `post` is the
 //! post-processing of the shipped samples (drift control, foot fix), `ends` locks the clip's first
 //! and last SECONDS into the shipped samples' ends, `pick` ships the best of K draws by coverage, `search` sets the coverage search's rounds, `trace` notes where each
 //! level's losses ended; keys as in `Config` (critic, fresh, replay, pool, znoise=
@@ -261,6 +262,15 @@ struct Setup {
     pick: u64,
     /// `search=ROUNDS`: the coverage search's rounds for every sample's coarsest noise.
     search: usize,
+    /// `write=DIR`: each GAN model's reconstruction and samples as BVH files, in the layout that
+    /// `engine=files` reads (`DIR/PRESET/CLIP/seed-S/`), to look at or draw as filmstrips.
+    write: Option<PathBuf>,
+}
+
+/// Writes `motion` as `path`.
+fn write_bvh(path: &Path, motion: &Motion) {
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    std::fs::write(path, motif_bvh::write(&motion.to_bvh())).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
 }
 
 /// The locks that keep `seconds` of each end of `original`.
@@ -307,6 +317,7 @@ fn model(original: &Motion, name: &str, (preset, config): (Preset, Config), setu
 
 fn run(original: &Motion, name: &str, gan: (Preset, Config), setup: &Setup) -> Run {
     let device = Device::flex();
+    let (preset, seed) = (gan.0, gan.1.seed);
     let (model, train_cpu_s, notes) = model(original, name, gan, setup);
     let rec = pollster::block_on(model.reconstruct_async(&device)).unwrap();
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
@@ -329,13 +340,20 @@ fn run(original: &Motion, name: &str, gan: (Preset, Config), setup: &Setup) -> R
         };
         (0..setup.samples).map(best).collect()
     };
-    let long = draw(frames(2.0), true);
+    let (long, raw, short) = (draw(frames(2.0), true), draw(frames(2.0), false), draw(frames(0.5), true));
+    if let Some(dir) = &setup.write {
+        let dir = dir.join(preset.name()).join(name).join(format!("seed-{seed}"));
+        write_bvh(&dir.join("floor.bvh"), &rec);
+        for (prefix, motions) in [("long", &long), ("raw", &raw), ("short", &short)] {
+            motions.iter().enumerate().for_each(|(k, m)| write_bvh(&dir.join(format!("{prefix}-{}.bvh", k + 1)), m));
+        }
+    }
     Run {
         train_cpu_s,
         floor: summary(original, std::slice::from_ref(&rec)),
         long: summary(original, &long),
-        long_raw: summary(original, &draw(frames(2.0), false)),
-        short: summary(original, &draw(frames(0.5), true)),
+        long_raw: summary(original, &raw),
+        short: summary(original, &short),
         inter: inter_sample_diversity(&long).unwrap_or(f64::NAN),
         notes: notes.into_iter().chain(uncovered_note(original, &long)).collect(),
     }
@@ -409,6 +427,7 @@ fn main() {
             "jobs" => jobs = value.parse().unwrap(),
             "save" => setup.save = Some(PathBuf::from(value)),
             "load" => setup.load = Some(PathBuf::from(value)),
+            "write" => setup.write = Some(PathBuf::from(value)),
             "trace" => setup.trace = flag(value),
             "search" => setup.search = value.parse().unwrap_or_else(|_| panic!("search={value}: not a count")),
             "pick" => setup.pick = value.parse().unwrap_or_else(|_| panic!("pick={value}: not a count")),
