@@ -23,7 +23,7 @@
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!
 //! `cargo bench --bench quality -- [clips=walk,dance,hop,jump] [seeds=5] [samples=4] [jobs=2]
-//! [engine=gan,match,files results=DIR] [preset=balanced,quality] [save=DIR | load=DIR] [write=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [search=ROUNDS] [trace=1] [key=value ...]`,
+//! [engine=gan,match,resample,files results=DIR] [preset=balanced,quality] [save=DIR | load=DIR] [write=DIR] [post=both|drift|fix|none] [ends=SECONDS] [pick=K] [search=ROUNDS] [trace=1] [key=value ...]`,
 //! `preset` lists the GAN presets, a row each; `save` keeps each trained model as
 //! `DIR/PRESET/CLIP-SEED.model`, `load` scores saved ones instead of training, `write` writes
 //! each GAN model's reconstruction and samples as BVH in the files layout, `post` is the
@@ -37,6 +37,7 @@ mod common;
 
 use burn::prelude::Device;
 use motif_gan::{Config, GenerateOptions, Model, Prepared, Preset, ReconstructionNoise, SEARCH_ROUNDS, Scaling, Training};
+use motif_methods::Method;
 use motif_metrics::{Metrics, evaluate, fastest_joint, inter_sample_diversity, on_shared_joints, spans_text, uncovered};
 use motif_motion::Motion;
 use motif_motion::features::FeatureOptions;
@@ -143,12 +144,13 @@ fn ratio(a: f64, b: f64) -> f64 {
     if b > 1e-9 { a / b } else { f64::NAN }
 }
 
-/// What makes the samples: the GAN trained with a config, training-free motion matching
-/// (GenMM-style; its "reconstruction" is the clip itself, so its floor is 0), or another tool
-/// whose output files are under a directory.
+/// What makes the samples: the GAN trained with a config, a training-free method (its
+/// "reconstruction" is the clip itself, so its floor is 0: `match`, GenMM-style motion matching,
+/// or `resample`, the clip slowed down or sped up to the length, a copy at the wrong tempo), or
+/// another tool whose output files are under a directory.
 enum Engine {
     Gan(Preset, Config),
-    Matching,
+    Method(Method),
     Files(PathBuf),
 }
 
@@ -156,7 +158,7 @@ impl Engine {
     fn label(&self) -> String {
         match self {
             Engine::Gan(preset, _) => format!("gan {preset}"),
-            Engine::Matching => "match".into(),
+            Engine::Method(method) => method.name().into(),
             Engine::Files(_) => "files".into(),
         }
     }
@@ -212,10 +214,10 @@ fn uncovered_note(original: &Motion, samples: &[Motion]) -> Option<String> {
     Some(format!("no 2× sample shows {} of the clip", spans_text(&spans)))
 }
 
-fn run_matching(original: &Motion, seed: u64, samples: u64) -> Run {
+fn run_method(original: &Motion, method: Method, seed: u64, samples: u64) -> Run {
     let frames = |r: f64| (original.frames() as f64 * r).round() as usize;
     let draw = |frames: usize| -> Vec<Motion> {
-        (0..samples).map(|k| motif_methods::motion_matching(original, frames, seed * samples + k)).collect()
+        (0..samples).map(|k| motif_methods::run(method, original, frames, seed * samples + k)).collect()
     };
     let long = draw(frames(2.0));
     Run {
@@ -459,15 +461,16 @@ fn main() {
         .split(',')
         .flat_map(|name| match name {
             "gan" => configs.clone().map(|(preset, config)| Engine::Gan(preset, config)).collect(),
-            "match" => vec![Engine::Matching],
+            "match" => vec![Engine::Method(Method::Match)],
+            "resample" => vec![Engine::Method(Method::Resample)],
             "files" => vec![Engine::Files(results_dir.clone().expect("engine=files needs results=DIR"))],
-            _ => panic!("engine=gan|match|files, or a list of them"),
+            _ => panic!("engine=gan|match|resample|files, or a list of them"),
         })
         .collect();
     for engine in &engines {
         match engine {
             Engine::Gan(preset, config) => println!("gan {preset}: {config:?}"),
-            Engine::Matching => println!("match: motion matching"),
+            Engine::Method(method) => println!("{}: {}", method.name(), method.label()),
             Engine::Files(dir) => println!("files: the files under {}", dir.display()),
         }
     }
@@ -529,7 +532,7 @@ fn main() {
                     let (name, engine, motion) = &rows[row];
                     let r = match engine {
                         Engine::Gan(preset, config) => run(motion, name, (*preset, Config { seed, ..config.clone() }), &setup),
-                        Engine::Matching => run_matching(motion, seed, setup.samples),
+                        Engine::Method(method) => run_method(motion, *method, seed, setup.samples),
                         Engine::Files(dir) => run_files(motion, &model_dirs(&dir.join(name))[seed as usize]),
                     };
                     let cells: Vec<String> = columns.iter().map(|(label, f)| format!("{label} {:.2}", f(&r))).collect();
