@@ -112,7 +112,8 @@ impl Config {
     /// The measured defaults (`cargo bench --bench quality`; figures in the GAN issue's notes).
     /// `balanced` keeps the most diversity. `quality` trains as GANimator does where it differs
     /// (three critic steps on fresh fakes with a replay pool, z* drawn per channel, fresh coarser
-    /// samples): about twice the time, more coverage, less diversity. Both scale the rotations as
+    /// samples): about twice the time, a closer reconstruction and truer feet on most clips, less
+    /// diversity (with the coverage search, no more coverage; the jump shakes). Both scale the rotations as
     /// one: per channel, a near-still joint's noise is blown up to its own spread and the samples
     /// shake. `fast` keeps per-channel scales: in its 40 iterations shared ones fit the clips worse
     /// and the pace check trains again more often (the bench's `scaling=` key).
