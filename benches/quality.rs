@@ -18,7 +18,7 @@
 //! `../shared/ganimator/`): `DIR/CLIP/RUN/` per trained model, holding `long-*.bvh` (2× samples as
 //! shipped), `raw-*.bvh` (2× before post-processing), `short-*.bvh` (0.5×), `floor.bvh` (its
 //! reconstruction of the clip) and `train_cpu_s` (a number), each optional; `DIR/CLIP/original.bvh`,
-//! when there, replaces the shared clip (the same motion with joints renamed for the tool).
+//! when there, replaces the shared clip (the same motion as the tool was given it: joints renamed, turned Y-up).
 //! Results on part of the skeleton or at another scale are scored on the shared joints.
 //! A list (`engine=gan,match,files`) puts every engine's rows in one table, clip by clip.
 //!

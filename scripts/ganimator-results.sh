@@ -7,6 +7,7 @@
 #   DIR/CLIP/seed-S/floor.bvh    its reconstruction of the clip from its z*
 #   DIR/CLIP/seed-S/train_cpu_s  CPU seconds of the training process
 #   DIR/hop/original.bvh         the hop with CMU's standard joint names, which GANimator knows
+#   DIR/jump/original.bvh        the jump turned Y-up: GANimator takes Y for height
 #
 # usage: GANIMATOR_SRC=<git dir of PeizhuoLi/ganimator> scripts/ganimator-results.sh DIR SEED [CLIP...]
 #   CLIPs: walk dance hop jump (default all four); GANIMATOR_ITERS: iterations per stage group (200)
@@ -70,6 +71,33 @@ cmu_names() {
     { print }' "$1"
 }
 
+# The FAIR jump is Z-up; GANimator keeps Y as the root's height and integrates the other two as
+# velocities, so it is given the clip turned -90° about X (root position and rotation only).
+y_up() {
+  "$python" - "$1" "$2" <<'EOF'
+import re, sys
+from scipy.spatial.transform import Rotation
+source, target = sys.argv[1:]
+head, motion = open(source).read().split('MOTION', 1)
+lines = motion.strip('\r\n').splitlines()
+channels = re.search(r'ROOT[^{]*\{[^C]*CHANNELS\s+6\s+([^\r\n]+)', head).group(1).split()
+position = [channels.index(c) for c in ('Xposition', 'Yposition', 'Zposition')]
+rotation = [i for i, c in enumerate(channels) if c.endswith('rotation')]
+order = ''.join(channels[i][0] for i in rotation)
+turn = Rotation.from_euler('X', -90, degrees=True)
+rows = []
+for line in filter(str.strip, lines[2:]):
+    values = [float(v) for v in line.split()]
+    for i, v in zip(position, turn.apply([values[i] for i in position])):
+        values[i] = v
+    turned = turn * Rotation.from_euler(order, [values[i] for i in rotation], degrees=True)
+    for i, v in zip(rotation, turned.as_euler(order, degrees=True)):
+        values[i] = v
+    rows.append(' '.join(f'{v:.6f}' for v in values))
+open(target, 'w').write(head + 'MOTION\n' + '\n'.join(lines[:2] + rows) + '\n')
+EOF
+}
+
 # A copy of GANimator's BVH with the frame time it trained at (its writer puts 1).
 with_frame_time() { sed "0,/Frame Time:.*/s//Frame Time: $3/" "$1" > "$2"; }
 
@@ -77,7 +105,9 @@ for clip in "${clips[@]}"; do
   case $clip in
     walk) bvh="$shared/bvh/cmu_12_01_walk_pybvh.bvh" ;;
     dance) bvh="$shared/bvh/rokoko_jesse_dance.bvh" ;;
-    jump) bvh="$shared/bvh/fair1_jumping.bvh" ;;
+    jump)
+      bvh="$out_root/jump/original.bvh"; mkdir -p "$out_root/jump"
+      y_up "$shared/bvh/fair1_jumping.bvh" "$bvh" ;;
     hop)
       bvh="$out_root/hop/original.bvh"; mkdir -p "$out_root/hop"
       cmu_names "$shared/bvh/cmu_131_03_3dsmax_friendly.bvh" > "$bvh" ;;
