@@ -241,6 +241,24 @@ fn filmstrip_draws_a_clip_at_a_tenth_of_the_scale_as_tall_as_the_clip() {
     }
 }
 
+#[test]
+fn output_into_a_pipe_closed_early_ends_quietly() {
+    // `motif eval … | head -1`: the reader is gone before the table is written.
+    let file = swinging_file("swing-pipe.bvh", 90);
+    let files: Vec<&str> = std::iter::repeat_n(file.as_str(), 12).collect();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_motif"))
+        .arg("eval")
+        .args(&files)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && stderr.is_empty(), "{:?}: {stderr}", out.status);
+}
+
 /// Runs `motif` on a 40-frame clip (`{}` in `args` is its path); the one-line error it must fail with.
 fn refusal(args: &[&str]) -> String {
     // One file per call: tests run in parallel, and a rewrite would be read half-written.
