@@ -269,10 +269,14 @@ struct Setup {
     write: Option<PathBuf>,
 }
 
-/// Writes `motion` as `path`.
-fn write_bvh(path: &Path, motion: &Motion) {
+/// Writes `bytes` as `path`, making its folder.
+fn write_file(path: &Path, bytes: impl AsRef<[u8]>) {
     std::fs::create_dir_all(path.parent().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    std::fs::write(path, motif_bvh::write(&motion.to_bvh())).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    std::fs::write(path, bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+}
+
+fn write_bvh(path: &Path, motion: &Motion) {
+    write_file(path, motif_bvh::write(&motion.to_bvh()));
 }
 
 /// The locks that keep `seconds` of each end of `original`.
@@ -311,8 +315,7 @@ fn model(original: &Motion, name: &str, (preset, config): (Preset, Config), setu
     let model: Model = training.finish().unwrap();
     let train_cpu_s = common::cpu_seconds("/proc/thread-self/stat") - cpu;
     if let Some(path) = setup.save.as_ref().map(file) {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        std::fs::write(&path, model.to_bytes()).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        write_file(&path, model.to_bytes());
     }
     (model, train_cpu_s, notes)
 }

@@ -117,12 +117,12 @@ for clip in "${clips[@]}"; do
   [[ -f $out/done ]] && continue
   rm -rf "$out" "$work"; mkdir -p "$out" "$work"
   hook=(); [[ $clip == jump ]] && hook=(env "PYTHONPATH=$hooks")
-  "${hook[@]}" env GANIMATOR_WORK="$work" "$harness/run.sh" --demo "$bvh" "$iters" > "$work.log" 2>&1 \
+  # Training only: the demos below draw every sample, and each writes the reconstruction too.
+  "${hook[@]}" env GANIMATOR_WORK="$work" "$harness/run.sh" "$bvh" "$iters" > "$work.log" 2>&1 \
     || { tail -20 "$work.log" >&2; exit 1; }
-  fps=$(sed -n 's/^ganimator_demo_train_fps=//p' "$work.log")
+  fps=$(sed -n 's/^ganimator_train_fps=//p' "$work.log")
   frame_time=$(awk -v f="$fps" 'BEGIN { printf "%.8f", 1 / f }')
   awk -F': ' '/User time/ {u = $2} /System time/ {s = $2} END {print u + s}' "$work/train.time" > "$out/train_cpu_s"
-  with_frame_time "$work/model/bvh/rec_0.bvh" "$out/floor.bvh" "$frame_time"
   frames=$("$python" -c "import json, sys; print(json.load(open(sys.argv[1]))['levels'][-1])" "$work/model/harness_train.json")
   for k in 1 2 3 4; do
     for kind in long short; do
@@ -134,6 +134,7 @@ for clip in "${clips[@]}"; do
       if [[ $kind == long ]]; then with_frame_time "$work/model/bvh/result.bvh" "$out/raw-$k.bvh" "$frame_time"; fi
     done
   done
+  with_frame_time "$work/model/bvh/rec_0.bvh" "$out/floor.bvh" "$frame_time"
   touch "$out/done"
   echo "$clip seed $seed: $(cat "$out/train_cpu_s") CPU s of training"
 done
