@@ -6,7 +6,11 @@
 // while it trains (V8's profiler, through the DevTools protocol), prints the functions that take
 // the most of it, and writes each device's profile to test-artifacts/ for DevTools to open.
 //
-//   node scripts/browser-bench.mjs [preset=fast] [clip=NAME] [devices=webgpu,cpu] [dist=dist] [profile=1]
+//   node scripts/browser-bench.mjs [preset=fast] [clip=NAME] [devices=webgpu,cpu] [dist=dist] [profile=1] [seconds=S]
+//
+// `seconds=S` stops each browser run after S seconds of training and reports the levels it
+// reached (the last one up to its last reading), for a device too slow to train a whole preset
+// in a bench's time: SwiftShader takes tens of minutes over a 30 s clip. Native then runs whole.
 //
 // Needs a build in dist/ and the native `motif` (scripts/test-browser.sh build makes both).
 import { execFileSync } from 'node:child_process';
@@ -40,14 +44,17 @@ async function inBrowser(srv, webgpu) {
     const profiler = args.profile && (await workerProfiler(browser));
     const start = await page.evaluate(() => performance.now());
     await page.click('#train');
-    await page.waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, {
-      timeout: 3_600_000,
-      polling: 500,
-    });
+    const limit = args.seconds ? Number(args.seconds) * 1000 : 3_600_000;
+    const trained = await page
+      .waitForFunction(() => document.querySelector('#train-state')?.dataset.state === 'trained', null, { timeout: limit, polling: 500 })
+      .then(() => true, (e) => {
+        if (!args.seconds) throw e;
+        return false;
+      });
     const end = await page.evaluate(() => performance.now());
     const progress = await page.evaluate(() => window.__progress);
     const profile = await profiler?.stop();
-    return { device, seconds: (end - start) / 1000, levels: rates(progress, end), profile };
+    return { device, seconds: (end - start) / 1000, trained, levels: rates(progress, trained ? end : null), profile };
   } finally {
     await browser.close();
   }
@@ -94,18 +101,22 @@ function heaviest(profile, count) {
 }
 
 /** Iterations/s of each level from its first progress reading to the next level's first (the
- * last level's to `end`, so it includes the check of the samples and the first result). A
- * retrain's readings, which start again at level 1, are left out. */
+ * last level's to `end`, so it includes the check of the samples and the first result; with no
+ * `end`, a run cut short, to its own last reading). A retrain's readings, which start again at
+ * level 1, are left out. */
 function rates(progress, end) {
   const firsts = [];
+  let latest;
   for (const p of progress) {
     const last = firsts.at(-1);
     if (last && p.level < last.level) break;
     if (!last || p.level > last.level) firsts.push(p);
+    latest = p;
   }
   return firsts.map((first, k) => {
-    const until = firsts[k + 1]?.t ?? end;
-    return { level: first.level, rate: ((first.of - first.iteration) * 1000) / (until - first.t) };
+    const next = firsts[k + 1];
+    if (next || end !== null) return { level: first.level, rate: ((first.of - first.iteration) * 1000) / ((next?.t ?? end) - first.t) };
+    return { level: first.level, rate: ((latest.iteration - first.iteration) * 1000) / (latest.t - first.t) };
   });
 }
 
@@ -126,7 +137,8 @@ try {
   for (const name of devices) {
     const r = await inBrowser(srv, name === 'webgpu');
     const perLevel = r.levels.map((l) => `${l.level}: ${l.rate.toFixed(1)}`).join(', ');
-    console.log(`${name} (${r.device}): ${r.seconds.toFixed(1)} s, ${(r.seconds / nativeSeconds).toFixed(2)}× native; it/s per level ${perLevel}`);
+    const time = r.trained ? `${r.seconds.toFixed(1)} s, ${(r.seconds / nativeSeconds).toFixed(2)}× native` : `stopped after ${r.seconds.toFixed(0)} s`;
+    console.log(`${name} (${r.device}): ${time}; it/s per level ${perLevel}`);
     if (r.profile) {
       const path = join(ARTIFACTS, `browser-bench-${name}.cpuprofile`);
       writeFileSync(path, JSON.stringify(r.profile));
