@@ -512,7 +512,8 @@ fn the_coverage_search_is_on_unless_search_0_asks_for_the_seeds_own_draw() {
         std::fs::read_to_string(out).unwrap()
     };
     let default = result("search-default.bvh", &["--save-model", model]);
-    assert_eq!(default, result("search-2.bvh", &["--model", model, "--search", "2"]));
+    assert_eq!(default, result("search-8.bvh", &["--model", model, "--search", "8"]));
+    assert_ne!(default, result("search-2.bvh", &["--model", model, "--search", "2"]));
     assert_ne!(default, result("search-0.bvh", &["--model", model, "--search", "0"]));
     for rounds in ["65", "-1", "many"] {
         let line = refusal(&["resize", "{}", "--ratio", "2", "--search", rounds, "-o", model]);

@@ -190,7 +190,7 @@ pub struct GenerateOptions {
 
 /// The coverage search's rounds per window unless asked otherwise: more cover more of the clip
 /// for less diversity and a little more jitter (`cargo bench --bench quality -- search=N`).
-pub const SEARCH_ROUNDS: usize = 2;
+pub const SEARCH_ROUNDS: usize = 8;
 
 impl Default for GenerateOptions {
     fn default() -> Self {
