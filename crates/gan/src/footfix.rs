@@ -3,7 +3,8 @@
 //! legs), blending in and out with a smoothstep over a sixth of a second; a toe held below a
 //! moving ankle turns the ankle to stay put. Nothing in it may change in one frame: a knee bends
 //! about the leg's mean axis, its last reach is eased, plants sit no lower than their floor, and
-//! overlapping blends glide from one plant to the next (a 120 fps clip shows any step as jerk).
+//! overlapping blends glide from one plant to the next, and the IK's turns are smoothed where a
+//! hold blends in or out (a 120 fps clip shows any step as jerk).
 //! Between two plants, a foot that skims the floor is lifted as high as it swings in the clip,
 //! along a sine arch, the lift smoothed over a few frames. Runs on the host in milliseconds.
 
@@ -36,6 +37,9 @@ const SKIM_SPEED: f32 = 0.02;
 
 /// Seconds over which a swing's lift is smoothed ([`smoothed_lifts`]).
 const LIFT_SMOOTHING: f64 = 2.0 / 30.0;
+
+/// Seconds over which the IK's turns of each leg joint are smoothed ([`smoothed_rotations`]).
+const CORRECTION_SMOOTHING: f64 = 1.0 / 60.0;
 
 /// How much further from its floor, and how much faster, than a standing foot a foot may be
 /// for the generator's contact label on it to be trusted. A stance the generator lets slide is
@@ -211,6 +215,8 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
         }
         let free: Vec<bool> = plants[0].iter().map(|p| p.is_none_or(|p| p.weight < 1.0)).collect();
         let lifts = smoothed_lifts(&lifts, &free, (LIFT_SMOOTHING / motion.frame_time).round().max(1.0) as usize);
+        // What the IK turns each joint of the chain by, per frame (identity where it leaves the leg).
+        let mut corrections = vec![Quat::IDENTITY; frames * chain.len()];
         for t in 0..frames {
             let Some((mut desired, ankle_world)) = targets[t] else { continue };
             let at = |j: usize| t * n + j;
@@ -220,11 +226,40 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
                 true => longer_leg_ik(motion, &chain, pose, desired, ankle_world),
                 false => two_bone_leg_ik(motion, &chain, pose, (desired, ankle_world), knee),
             };
-            for (&j, q) in chain.iter().zip(local) {
-                motion.rotations[at(j)] = q;
+            for (k, (&j, q)) in chain.iter().zip(local).enumerate() {
+                corrections[t * chain.len() + k] = q * motion.rotations[at(j)].inverse();
+            }
+        }
+        let radius = (CORRECTION_SMOOTHING / motion.frame_time).round() as usize;
+        for (k, &j) in chain.iter().enumerate() {
+            let path: Vec<Quat> = (0..frames).map(|t| corrections[t * chain.len() + k]).collect();
+            // A foot fully held keeps its exact hold; the smoothing takes over as the hold lets go.
+            for (t, smooth) in smoothed_rotations(&path, radius).into_iter().enumerate() {
+                let held = plants[0][t].map_or(0.0, |p| p.weight);
+                let c = smooth.slerp(path[t], held);
+                motion.rotations[t * n + j] = (c * motion.rotations[t * n + j]).normalize();
             }
         }
     }
+}
+
+/// `path` (a rotation per frame) blurred over `radius` frames each side, twice: near a straight
+/// leg the IK's knee follows the hip's smallest shake many times over, and a 120 fps clip shows
+/// that as jerk; a plant's hold changes smoothly and is kept.
+fn smoothed_rotations(path: &[Quat], radius: usize) -> Vec<Quat> {
+    // One hemisphere along the path, so that neighbours average to their rotation between.
+    let mut aligned = path.to_vec();
+    for t in 1..aligned.len() {
+        if aligned[t].dot(aligned[t - 1]) < 0.0 {
+            aligned[t] = -aligned[t];
+        }
+    }
+    let component = |i: usize| {
+        let values: Vec<f32> = aligned.iter().map(|q| q.to_array()[i]).collect();
+        box_blur(&box_blur(&values, radius), radius)
+    };
+    let [x, y, z, w] = [0, 1, 2, 3].map(component);
+    (0..path.len()).map(|t| Quat::from_xyzw(x[t], y[t], z[t], w[t]).normalize()).collect()
 }
 
 /// `lifts` (per frame, how far a leg is raised) eased in and out over `radius` frames each side,
@@ -551,6 +586,23 @@ mod tests {
         // Holding feet while the body bobs bends the knees: some jerk is the fix's job. The hard
         // reach limit and the per-frame hinge made it 4×.
         assert!(after < 2.5 * before, "the fix jerks the legs: jitter {after:.0} against {before:.0}");
+    }
+
+    #[test]
+    fn smoothing_the_ik_turns_takes_out_a_frame_by_frame_shake_and_keeps_a_slow_turn() {
+        // A knee turning 0.01 rad a frame, shaken by ±0.05 rad from frame to frame.
+        let turn = |t: usize| 0.01 * t as f32;
+        let shaken: Vec<Quat> = (0..40).map(|t| Quat::from_rotation_x(turn(t) + if t % 2 == 0 { 0.05 } else { -0.05 })).collect();
+        let smooth = smoothed_rotations(&shaken, 2);
+        for (t, q) in smooth.iter().enumerate().take(34).skip(6) {
+            let error = q.angle_between(Quat::from_rotation_x(turn(t)));
+            assert!(error < 0.01, "frame {t}: {error} rad from the slow turn (the shake is 0.05)");
+        }
+        // q and -q are one rotation: a path that flips between them is smoothed as the same path.
+        let flipped: Vec<Quat> = shaken.iter().enumerate().map(|(t, &q)| if t % 3 == 0 { -q } else { q }).collect();
+        for (a, b) in smoothed_rotations(&flipped, 2).iter().zip(&smooth) {
+            assert!(a.dot(*b).abs() > 1.0 - 1e-6, "a flipped sign changed the smoothed turn: {a} against {b}");
+        }
     }
 
     /// Drags `motion`'s body forward half a percent of its height a frame, so every planted foot
