@@ -52,7 +52,7 @@ pub struct GanArgs {
     /// Seed for the generated variation (same seed and device give the same output).
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub seed: u64,
-    /// fast, balanced (most variety), quality (GANimator-style critic: truer feet, less variety, 2× slower) or tiny (seconds, rough).
+    /// fast, balanced (most variety), quality (2× slower: closer to the clip, less variety) or tiny (seconds, rough).
     #[arg(long, default_value = "balanced", value_parser = parse_preset)]
     pub preset: Preset,
     #[arg(long, value_enum, default_value = "flex")]

@@ -110,28 +110,29 @@ pub struct Config {
 
 impl Config {
     /// The measured defaults (`cargo bench --bench quality`; figures in the GAN issue's notes).
-    /// `balanced` keeps the most diversity. `quality` trains as GANimator does where it differs
-    /// (three critic steps on fresh fakes with a replay pool, z* drawn per channel, fresh coarser
-    /// samples): about twice the time, a closer reconstruction and truer feet on most clips, less
-    /// diversity (with the coverage search, no more coverage; the jump shakes). Both scale the rotations as
-    /// one: per channel, a near-still joint's noise is blown up to its own spread and the samples
-    /// shake. `fast` keeps per-channel scales: in its 40 iterations shared ones fit the clips worse
+    /// `balanced` keeps the most diversity. `quality` is balanced trained 100 iterations per level
+    /// instead of 60: a closer reconstruction and more coverage, less diversity. It once trained as
+    /// GANimator does where it differs (three critic steps on fresh fakes with a replay pool, z*
+    /// drawn per channel, fresh coarser samples; the bench's `critic=`, `fresh=`, `replay=`, `pool=`
+    /// and `znoise=` keys): for the same time that fitted no closer, covered less and shook the
+    /// jump. Both scale the rotations as one: per channel, a near-still joint's noise is blown up to
+    /// its own spread and the samples shake. `fast` keeps per-channel scales: in its 40 iterations shared ones fit the clips worse
     /// and the pace check trains again more often (the bench's `scaling=` key).
     pub fn preset(preset: Preset) -> Config {
         // Every level does the same work (coarse_emphasis 1): the coarsest, a fifth of the clip,
         // trains five times the finest's iterations. For the cost of 100 iterations at every
         // level it fits the clip far closer (the quality bench's `coarse=` key: floor, coverage).
-        let (hidden, iterations, coarse_emphasis, critic_steps, scaling) = match preset {
-            Preset::Fast => (vec![64, 128, 128], 40, 1.0, 1, Scaling::PerChannel),
-            Preset::Balanced => (vec![64, 128, 128], 60, 1.0, 1, Scaling::SharedRotations),
-            Preset::Quality => (vec![64, 128, 128], 60, 1.0, 3, Scaling::SharedRotations),
-            Preset::Tiny => (vec![16, 16], 4, 0.0, 1, Scaling::PerChannel),
+        let (hidden, iterations, coarse_emphasis, scaling) = match preset {
+            Preset::Fast => (vec![64, 128, 128], 40, 1.0, Scaling::PerChannel),
+            Preset::Balanced => (vec![64, 128, 128], 60, 1.0, Scaling::SharedRotations),
+            Preset::Quality => (vec![64, 128, 128], 100, 1.0, Scaling::SharedRotations),
+            Preset::Tiny => (vec![16, 16], 4, 0.0, Scaling::PerChannel),
         };
-        let mut config = Config {
+        Config {
             hidden,
             iterations,
             coarse_emphasis,
-            critic_steps,
+            critic_steps: 1,
             learning_rate: 5e-4,
             coarsest_ratio: 0.2,
             growth: 4.0 / 3.0,
@@ -149,13 +150,6 @@ impl Config {
             // Tiny models are rough by design: no check.
             pace_limit: if preset == Preset::Tiny { 0.0 } else { PACE_LIMIT },
             keep_tempo: preset != Preset::Tiny,
-        };
-        if preset == Preset::Quality {
-            config.fresh_fakes = true;
-            config.replay = 50;
-            config.pool = 0;
-            config.reconstruction_noise = ReconstructionNoise::PerChannel;
         }
-        config
     }
 }

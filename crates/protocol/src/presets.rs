@@ -11,7 +11,7 @@ pub fn label(name: &str) -> Option<&'static str> {
     Some(match name {
         "fast" => "fast",
         "balanced" => "balanced",
-        "quality" => "quality (2× slower: truer feet, less variety)",
+        "quality" => "quality (2× slower: closer to the clip, less variety)",
         "tiny" => "tiny test (seconds, rough)",
         _ => return None,
     })
