@@ -114,8 +114,8 @@ function rates(progress, end) {
     latest = p;
   }
   return firsts.map((first, k) => {
-    const next = firsts[k + 1];
-    if (next || end !== null) return { level: first.level, rate: ((first.of - first.iteration) * 1000) / ((next?.t ?? end) - first.t) };
+    const until = firsts[k + 1]?.t ?? end;
+    if (until !== null) return { level: first.level, rate: ((first.of - first.iteration) * 1000) / (until - first.t) };
     return { level: first.level, rate: ((latest.iteration - first.iteration) * 1000) / (latest.t - first.t) };
   });
 }

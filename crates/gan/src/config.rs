@@ -116,8 +116,9 @@ impl Config {
     /// drawn per channel, fresh coarser samples; the bench's `critic=`, `fresh=`, `replay=`, `pool=`
     /// and `znoise=` keys): for the same time that fitted no closer, covered less and shook the
     /// jump. Both scale the rotations as one: per channel, a near-still joint's noise is blown up to
-    /// its own spread and the samples shake. `fast` keeps per-channel scales: in its 40 iterations shared ones fit the clips worse
-    /// and the pace check trains again more often (the bench's `scaling=` key).
+    /// its own spread and the samples shake. `fast` keeps per-channel scales: in its 40 iterations
+    /// shared ones fit the clips worse and the pace check trains again more often (the bench's
+    /// `scaling=` key).
     pub fn preset(preset: Preset) -> Config {
         // Every level does the same work (coarse_emphasis 1): the coarsest, a fifth of the clip,
         // trains five times the finest's iterations. For the cost of 100 iterations at every

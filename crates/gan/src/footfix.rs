@@ -216,7 +216,7 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
         let free: Vec<bool> = plants[0].iter().map(|p| p.is_none_or(|p| p.weight < 1.0)).collect();
         let lifts = smoothed_lifts(&lifts, &free, (LIFT_SMOOTHING / motion.frame_time).round().max(1.0) as usize);
         // What the IK turns each joint of the chain by, per frame (identity where it leaves the leg).
-        let mut corrections = vec![Quat::IDENTITY; frames * chain.len()];
+        let mut corrections = vec![vec![Quat::IDENTITY; frames]; chain.len()];
         for t in 0..frames {
             let Some((mut desired, ankle_world)) = targets[t] else { continue };
             let at = |j: usize| t * n + j;
@@ -226,15 +226,14 @@ pub fn fix_foot_skate(motion: &mut Motion, feet: &[usize], contacts: &[bool], gr
                 true => longer_leg_ik(motion, &chain, pose, desired, ankle_world),
                 false => two_bone_leg_ik(motion, &chain, pose, (desired, ankle_world), knee),
             };
-            for (k, (&j, q)) in chain.iter().zip(local).enumerate() {
-                corrections[t * chain.len() + k] = q * motion.rotations[at(j)].inverse();
+            for ((&j, q), path) in chain.iter().zip(local).zip(&mut corrections) {
+                path[t] = q * motion.rotations[at(j)].inverse();
             }
         }
         let radius = (CORRECTION_SMOOTHING / motion.frame_time).round() as usize;
-        for (k, &j) in chain.iter().enumerate() {
-            let path: Vec<Quat> = (0..frames).map(|t| corrections[t * chain.len() + k]).collect();
+        for (&j, path) in chain.iter().zip(&corrections) {
             // A foot fully held keeps its exact hold; the smoothing takes over as the hold lets go.
-            for (t, smooth) in smoothed_rotations(&path, radius).into_iter().enumerate() {
+            for (t, smooth) in smoothed_rotations(path, radius).into_iter().enumerate() {
                 let held = plants[0][t].map_or(0.0, |p| p.weight);
                 let c = smooth.slerp(path[t], held);
                 motion.rotations[t * n + j] = (c * motion.rotations[t * n + j]).normalize();
